@@ -1,0 +1,1 @@
+//! The assembly cell: products, neighbours, model generators, conveyor, buffer, gripper, human operator.

@@ -1,0 +1,40 @@
+//! The `cognicell` command line: a thin layer over the library. Each subcommand lives in its
+//! own file and is a call into the library; this file only parses arguments and maps errors to
+//! exit codes (0 success, 1 runtime failure, 2 bad usage or input).
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// cognicell: a cognitive control unit for human-robot assembly cells.
+#[derive(Parser, Debug)]
+#[command(name = "cognicell", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Print the version and the built-in knowledge levels.
+    Version,
+}
+
+/// Parse the process arguments, run the command and return its exit code.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match cli.command {
+        Command::Version => {
+            println!("cognicell {}", env!("CARGO_PKG_VERSION"));
+            ExitCode::SUCCESS
+        }
+    }
+}

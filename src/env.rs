@@ -1,0 +1,1 @@
+//! The [`Environment`] trait: what an agent controls fills its input link and reads its output link.

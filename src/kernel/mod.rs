@@ -1,0 +1,1 @@
+//! The decision cycle: phases, preferences, decide, impasses and the goal stack, support, RHS actions.

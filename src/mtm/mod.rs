@@ -1,0 +1,1 @@
+//! MTM-1 and MTM-UAS tables and motion-time calculation.

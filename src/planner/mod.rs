@@ -1,0 +1,1 @@
+//! The graph-based planner: assembly state graph by disassembly, planning criteria, modified A*Prune.

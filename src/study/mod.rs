@@ -1,0 +1,1 @@
+//! Experiment grids over products, knowledge levels and supply; CSV, plots and reports.

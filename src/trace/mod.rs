@@ -1,0 +1,1 @@
+//! Trace events and their writers (Soar-style text, JSON Lines).

@@ -1,0 +1,1 @@
+//! Working memory: symbols, identifiers, WMEs with timetags.
