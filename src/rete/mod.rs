@@ -1,1 +1,91 @@
 //! The RETE matcher: alpha and beta networks that turn WME changes into match-set changes.
+//!
+//! # Brief overview
+//! A [`Rule`] (from [`compile::compile_lhs`]) is added to a [`Matcher`]; WME additions and
+//! removals are fed in; the matcher reports [`MatchChange`]s — an instantiation
+//! ([`Token`]: the WMEs matched by the rule's top-level positive patterns, in rule order)
+//! asserted or retracted. The matcher only matches: support, preferences and goals are the
+//! kernel's (`rete/` knows nothing of operators).
+//!
+//! Two matchers implement the trait: the RETE (Doorenbos's network with hashed joins) and
+//! [`naive::NaiveMatcher`], a brute-force specification used by the differential tests.
+
+pub mod compile;
+pub mod cond;
+pub mod naive;
+
+pub use cond::{Cond, Operand, Pattern, Rel, Rule, Test, Var};
+
+use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
+
+/// A rule's handle in a matcher.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct RuleId(pub u32);
+
+/// An instantiation's WMEs: one per top-level positive pattern of the rule, in rule order.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Token {
+    /// The matched WMEs.
+    pub wmes: Box<[WmeId]>,
+}
+
+/// A change of a rule's match set.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum MatchChange {
+    /// A new instantiation.
+    Assert {
+        /// The rule.
+        rule: RuleId,
+        /// Its WMEs.
+        token: Token,
+    },
+    /// An instantiation that no longer matches.
+    Retract {
+        /// The rule.
+        rule: RuleId,
+        /// Its WMEs (as they were asserted).
+        token: Token,
+    },
+}
+
+/// What a matcher may read: working memory and the symbol table.
+#[derive(Clone, Copy)]
+pub struct Ctx<'a> {
+    /// Working memory.
+    pub wm: &'a WorkingMemory,
+    /// The symbol table (goal and impasse marks, string order).
+    pub syms: &'a Symbols,
+    /// A WME to treat as absent (used while removing it).
+    pub hide: Option<WmeId>,
+}
+
+impl<'a> Ctx<'a> {
+    /// A view of working memory.
+    pub fn new(wm: &'a WorkingMemory, syms: &'a Symbols) -> Ctx<'a> {
+        Ctx { wm, syms, hide: None }
+    }
+}
+
+/// A production matcher. Protocol: call [`Matcher::add_wme`] after adding a WME to
+/// working memory and [`Matcher::remove_wme`] before removing it; collect the resulting
+/// changes with [`Matcher::take_changes`]. The order of changes is deterministic.
+pub trait Matcher {
+    /// Add a rule; its matches against the current working memory are reported as asserts.
+    fn add_rule(&mut self, rule: Rule, ctx: &Ctx) -> RuleId;
+    /// Excise a rule; its instantiations are reported as retracts.
+    fn remove_rule(&mut self, id: RuleId, ctx: &Ctx);
+    /// A WME was added to working memory.
+    fn add_wme(&mut self, w: WmeId, ctx: &Ctx);
+    /// A WME is about to be removed from working memory (it is still there).
+    fn remove_wme(&mut self, w: WmeId, ctx: &Ctx);
+    /// Move the pending changes to `out`.
+    fn take_changes(&mut self, out: &mut Vec<MatchChange>);
+    /// The current match set of a rule (for inspection and tests), in no particular order.
+    fn match_set(&self, rule: RuleId) -> Vec<Token>;
+}
+
+/// The bindings of an instantiation: each variable bound by a top-level positive pattern
+/// with its value (others `None`).
+pub fn bindings(rule: &Rule, token: &Token, ctx: &Ctx) -> Vec<Option<Symbol>> {
+    naive::bindings_of(rule, &token.wmes, ctx)
+}

@@ -1,0 +1,288 @@
+//! A brute-force matcher: after every WME change it recomputes each rule's match set by
+//! backtracking over working memory and reports the difference.
+//!
+//! It is the specification the RETE is tested against (the differential property test),
+//! and `--matcher naive` on the command line, for cross-checking an agent. It shares no
+//! code with the RETE beyond the [`Rule`] it reads and the test semantics in
+//! [`field_ok`]/[`rel_holds`].
+
+use super::cond::{Cond, Operand, Pattern, Rel, Rule, Test};
+use super::{Ctx, MatchChange, Matcher, RuleId, Token};
+use crate::wm::{Symbol, Symbols, Wme, WmeId, compare};
+use std::cmp::Ordering;
+use std::collections::BTreeSet;
+
+/// The brute-force matcher.
+#[derive(Default)]
+pub struct NaiveMatcher {
+    rules: Vec<Option<Rule>>,
+    sets: Vec<BTreeSet<Box<[WmeId]>>>,
+    changes: Vec<MatchChange>,
+}
+
+impl NaiveMatcher {
+    /// An empty matcher.
+    pub fn new() -> NaiveMatcher {
+        NaiveMatcher::default()
+    }
+
+    fn refresh(&mut self, ctx: &Ctx) {
+        for (r, rule) in self.rules.iter().enumerate() {
+            let Some(rule) = rule else { continue };
+            let now: BTreeSet<Box<[WmeId]>> = all_matches(rule, ctx).into_iter().collect();
+            let old = &mut self.sets[r];
+            for gone in old.difference(&now) {
+                self.changes.push(MatchChange::Retract {
+                    rule: RuleId(r as u32),
+                    token: Token { wmes: gone.clone() },
+                });
+            }
+            for new in now.difference(old) {
+                self.changes.push(MatchChange::Assert {
+                    rule: RuleId(r as u32),
+                    token: Token { wmes: new.clone() },
+                });
+            }
+            *old = now;
+        }
+    }
+}
+
+impl Matcher for NaiveMatcher {
+    fn add_rule(&mut self, rule: Rule, ctx: &Ctx) -> RuleId {
+        let id = RuleId(self.rules.len() as u32);
+        let now: BTreeSet<_> = all_matches(&rule, ctx).into_iter().collect();
+        for t in &now {
+            self.changes.push(MatchChange::Assert { rule: id, token: Token { wmes: t.clone() } });
+        }
+        self.rules.push(Some(rule));
+        self.sets.push(now);
+        id
+    }
+
+    fn remove_rule(&mut self, id: RuleId, _ctx: &Ctx) {
+        if let Some(slot) = self.rules.get_mut(id.0 as usize) {
+            *slot = None;
+            for t in std::mem::take(&mut self.sets[id.0 as usize]) {
+                self.changes.push(MatchChange::Retract { rule: id, token: Token { wmes: t } });
+            }
+        }
+    }
+
+    fn add_wme(&mut self, _w: WmeId, ctx: &Ctx) {
+        self.refresh(ctx);
+    }
+
+    fn remove_wme(&mut self, w: WmeId, ctx: &Ctx) {
+        // The WME is still in working memory: match as if it were gone.
+        let view = Ctx { wm: ctx.wm, syms: ctx.syms, hide: Some(w) };
+        self.refresh(&view);
+    }
+
+    fn take_changes(&mut self, out: &mut Vec<MatchChange>) {
+        out.append(&mut self.changes);
+    }
+
+    fn match_set(&self, rule: RuleId) -> Vec<Token> {
+        self.sets
+            .get(rule.0 as usize)
+            .map(|s| s.iter().map(|w| Token { wmes: w.clone() }).collect())
+            .unwrap_or_default()
+    }
+}
+
+/// Every match of `rule` in working memory: the WMEs for its top-level positive patterns,
+/// in rule order.
+pub fn all_matches(rule: &Rule, ctx: &Ctx) -> Vec<Box<[WmeId]>> {
+    let wmes: Vec<(WmeId, Wme)> =
+        ctx.wm.iter().filter(|(id, _)| Some(*id) != ctx.hide).map(|(i, w)| (i, *w)).collect();
+    let mut out = Vec::new();
+    let mut b = vec![None; rule.nvars as usize];
+    let pos: Vec<&Pattern> = rule.positives().collect();
+    let mut chosen = Vec::new();
+    search(rule, &pos, 0, &wmes, ctx.syms, &mut b, &mut chosen, &mut out);
+    out
+}
+
+#[allow(clippy::too_many_arguments)]
+fn search(
+    rule: &Rule,
+    pos: &[&Pattern],
+    i: usize,
+    wmes: &[(WmeId, Wme)],
+    syms: &Symbols,
+    b: &mut Vec<Option<Symbol>>,
+    chosen: &mut Vec<WmeId>,
+    out: &mut Vec<Box<[WmeId]>>,
+) {
+    if i == pos.len() {
+        if pos.iter().all(|p| rels_hold(p, b, syms))
+            && rule.conds.iter().all(|c| negation_holds(c, wmes, syms, b))
+        {
+            out.push(chosen.clone().into_boxed_slice());
+        }
+        return;
+    }
+    for (wid, w) in wmes {
+        let saved = b.clone();
+        if unify(pos[i], w, syms, b) {
+            chosen.push(*wid);
+            search(rule, pos, i + 1, wmes, syms, b, chosen, out);
+            chosen.pop();
+        }
+        *b = saved;
+    }
+}
+
+/// Bind the equality tests of `p` against `w`; check the tests that need no unbound
+/// variable. Relational tests with unbound operands are checked later by [`rels_hold`].
+fn unify(p: &Pattern, w: &Wme, syms: &Symbols, b: &mut [Option<Symbol>]) -> bool {
+    if p.acceptable != w.acceptable {
+        return false;
+    }
+    for (tests, val) in p.fields().into_iter().zip([w.id, w.attr, w.value]) {
+        for t in tests {
+            match t {
+                Test::Eq(Operand::Var(v)) => match b[*v as usize] {
+                    Some(x) if x != val => return false,
+                    Some(_) => {}
+                    None => b[*v as usize] = Some(val),
+                },
+                _ => {}
+            }
+        }
+        for t in tests {
+            if !field_ok(t, val, syms, b, true) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether test `t` holds for field value `val` under bindings `b`. With `lenient`, a test
+/// against an unbound variable counts as holding (to be checked again when bound).
+pub fn field_ok(t: &Test, val: Symbol, syms: &Symbols, b: &[Option<Symbol>], lenient: bool) -> bool {
+    let operand = |o: &Operand| match o {
+        Operand::Const(c) => Some(*c),
+        Operand::Var(v) => b[*v as usize],
+    };
+    match t {
+        Test::Eq(o) => match operand(o) {
+            Some(x) => x == val,
+            None => lenient,
+        },
+        Test::Rel(r, o) => match operand(o) {
+            Some(x) => rel_holds(*r, val, x, syms),
+            None => lenient,
+        },
+        Test::OneOf(cs) => cs.contains(&val),
+        Test::Goal => syms.is_goal(val),
+        Test::Impasse => syms.is_impasse(val),
+    }
+}
+
+/// Soar's relational test `val REL x`.
+pub fn rel_holds(r: Rel, val: Symbol, x: Symbol, syms: &Symbols) -> bool {
+    match r {
+        Rel::Ne => val != x,
+        Rel::SameType => val.kind() == x.kind(),
+        _ => match compare(syms, val, x) {
+            None => false,
+            Some(o) => match r {
+                Rel::Lt => o == Ordering::Less,
+                Rel::Le => o != Ordering::Greater,
+                Rel::Gt => o == Ordering::Greater,
+                Rel::Ge => o != Ordering::Less,
+                Rel::Ne | Rel::SameType => unreachable!(),
+            },
+        },
+    }
+}
+
+fn rels_hold(p: &Pattern, b: &[Option<Symbol>], syms: &Symbols) -> bool {
+    // Every field value is known through the bindings only indirectly; re-derive it from
+    // the equality tests: the pattern's fields were unified, so a field with an Eq(Var)
+    // has that variable's value. Fields without one had their non-variable tests checked.
+    for tests in p.fields() {
+        let val = tests.iter().find_map(|t| match t {
+            Test::Eq(Operand::Var(v)) => b[*v as usize],
+            Test::Eq(Operand::Const(c)) => Some(*c),
+            _ => None,
+        });
+        if let Some(val) = val {
+            for t in tests {
+                if !field_ok(t, val, syms, b, false) {
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Whether the negation `c` holds (positive conditions hold trivially here).
+fn negation_holds(c: &Cond, wmes: &[(WmeId, Wme)], syms: &Symbols, b: &[Option<Symbol>]) -> bool {
+    match c {
+        Cond::Pos(_) => true,
+        Cond::Neg(p) => !exists(vec![p], &[], wmes, syms, b),
+        Cond::Ncc(cs) => {
+            let pos: Vec<&Pattern> = cs
+                .iter()
+                .filter_map(|c| if let Cond::Pos(p) = c { Some(p) } else { None })
+                .collect();
+            !exists(pos, cs, wmes, syms, b)
+        }
+    }
+}
+
+/// Whether the positive patterns `pos` (with the negations among `conds`) have a match
+/// extending bindings `b`; variables unbound in `b` are local.
+fn exists(
+    pos: Vec<&Pattern>,
+    conds: &[Cond],
+    wmes: &[(WmeId, Wme)],
+    syms: &Symbols,
+    b: &[Option<Symbol>],
+) -> bool {
+    fn go(
+        pos: &[&Pattern],
+        i: usize,
+        conds: &[Cond],
+        wmes: &[(WmeId, Wme)],
+        syms: &Symbols,
+        b: &mut Vec<Option<Symbol>>,
+    ) -> bool {
+        if i == pos.len() {
+            return pos.iter().all(|p| rels_hold(p, b, syms))
+                && conds.iter().all(|c| negation_holds(c, wmes, syms, b));
+        }
+        for (_, w) in wmes {
+            let saved = b.clone();
+            if unify(pos[i], w, syms, b) && go(pos, i + 1, conds, wmes, syms, b) {
+                return true;
+            }
+            *b = saved;
+        }
+        false
+    }
+    let mut b = b.to_vec();
+    go(&pos, 0, conds, wmes, syms, &mut b)
+}
+
+/// The variable bindings of a match: for each variable bound by a top-level positive
+/// pattern, its value. Used by tests and by the kernel through [`super::bindings`].
+pub fn bindings_of(rule: &Rule, wmes: &[WmeId], ctx: &Ctx) -> Vec<Option<Symbol>> {
+    let mut b: Vec<Option<Symbol>> = vec![None; rule.nvars as usize];
+    for (p, w) in rule.positives().zip(wmes) {
+        let w = ctx.wm.wme(*w);
+        for (tests, val) in p.fields().into_iter().zip([w.id, w.attr, w.value]) {
+            for t in tests {
+                if let Test::Eq(Operand::Var(v)) = t {
+                    b[*v as usize] = Some(val);
+                }
+            }
+        }
+    }
+    b
+}

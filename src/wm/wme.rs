@@ -1,0 +1,101 @@
+//! WMEs and the working-memory arena.
+
+use super::Symbol;
+
+/// Index of a WME in the arena. Stable while the WME lives; reused after it is removed
+/// (timetags are never reused).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct WmeId(pub u32);
+
+/// A working-memory element `(id ^attr value)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Wme {
+    /// The identifier.
+    pub id: Symbol,
+    /// The attribute.
+    pub attr: Symbol,
+    /// The value.
+    pub value: Symbol,
+    /// An acceptable-preference WME (`^operator O1 +`), matched only by `+` tests.
+    pub acceptable: bool,
+    /// Soar's timetag: the order WMEs were added, from 1.
+    pub timetag: u64,
+}
+
+/// Working memory: an arena of WMEs with a free list.
+#[derive(Clone, Debug, Default)]
+pub struct WorkingMemory {
+    slots: Vec<Option<Wme>>,
+    free: Vec<u32>,
+    next_timetag: u64,
+    live: usize,
+}
+
+impl WorkingMemory {
+    /// An empty working memory; the first WME gets timetag 1.
+    pub fn new() -> WorkingMemory {
+        WorkingMemory { next_timetag: 1, ..Default::default() }
+    }
+
+    /// Add a WME and return its index. Working memory does not check for duplicates:
+    /// that is the kernel's business (Soar merges equal preferences into one WME).
+    pub fn add(&mut self, id: Symbol, attr: Symbol, value: Symbol, acceptable: bool) -> WmeId {
+        let wme = Wme { id, attr, value, acceptable, timetag: self.next_timetag };
+        self.next_timetag += 1;
+        self.live += 1;
+        match self.free.pop() {
+            Some(i) => {
+                self.slots[i as usize] = Some(wme);
+                WmeId(i)
+            }
+            None => {
+                self.slots.push(Some(wme));
+                WmeId(self.slots.len() as u32 - 1)
+            }
+        }
+    }
+
+    /// Remove a WME; returns it, or `None` if it was not there.
+    pub fn remove(&mut self, w: WmeId) -> Option<Wme> {
+        let slot = self.slots.get_mut(w.0 as usize)?;
+        let wme = slot.take()?;
+        self.free.push(w.0);
+        self.live -= 1;
+        Some(wme)
+    }
+
+    /// The WME at `w`, if it is live.
+    pub fn get(&self, w: WmeId) -> Option<&Wme> {
+        self.slots.get(w.0 as usize).and_then(|s| s.as_ref())
+    }
+
+    /// The WME at `w`. Panics if it is not live: only for indices the caller holds.
+    pub fn wme(&self, w: WmeId) -> &Wme {
+        self.slots[w.0 as usize].as_ref().expect("live WME")
+    }
+
+    /// Number of live WMEs.
+    pub fn len(&self) -> usize {
+        self.live
+    }
+
+    /// Whether working memory is empty.
+    pub fn is_empty(&self) -> bool {
+        self.live == 0
+    }
+
+    /// All live WMEs with their indices, in arena order.
+    pub fn iter(&self) -> impl Iterator<Item = (WmeId, &Wme)> {
+        self.slots.iter().enumerate().filter_map(|(i, s)| s.as_ref().map(|w| (WmeId(i as u32), w)))
+    }
+
+    /// The timetag the next WME will get.
+    pub fn next_timetag(&self) -> u64 {
+        self.next_timetag
+    }
+
+    /// Capacity of the arena (live plus free slots), for memory reports.
+    pub fn capacity(&self) -> usize {
+        self.slots.len()
+    }
+}
