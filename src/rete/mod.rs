@@ -10,11 +10,27 @@
 //! Two matchers implement the trait: the RETE (Doorenbos's network with hashed joins) and
 //! [`naive::NaiveMatcher`], a brute-force specification used by the differential tests.
 
+mod alpha;
+mod beta;
+mod build;
 pub mod compile;
 pub mod cond;
+mod describe;
+mod join;
 pub mod naive;
+mod ncc;
+mod negative;
+mod network;
+mod order;
+mod pnode;
+mod remove;
+mod stats;
+mod store;
+mod token;
 
 pub use cond::{Cond, Operand, Pattern, Rel, Rule, Test, Var};
+pub use network::Rete;
+pub use stats::{Counters, Stats};
 
 use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
 

@@ -112,21 +112,21 @@ fn search(
     wmes: &[(WmeId, Wme)],
     syms: &Symbols,
     b: &mut Vec<Option<Symbol>>,
-    chosen: &mut Vec<WmeId>,
+    chosen: &mut Vec<usize>,
     out: &mut Vec<Box<[WmeId]>>,
 ) {
     if i == pos.len() {
-        if pos.iter().all(|p| rels_hold(p, b, syms))
+        if all_hold(pos, chosen, wmes, syms, b)
             && rule.conds.iter().all(|c| negation_holds(c, wmes, syms, b))
         {
-            out.push(chosen.clone().into_boxed_slice());
+            out.push(chosen.iter().map(|&k| wmes[k].0).collect());
         }
         return;
     }
-    for (wid, w) in wmes {
+    for (k, (_, w)) in wmes.iter().enumerate() {
         let saved = b.clone();
         if unify(pos[i], w, syms, b) {
-            chosen.push(*wid);
+            chosen.push(k);
             search(rule, pos, i + 1, wmes, syms, b, chosen, out);
             chosen.pop();
         }
@@ -135,7 +135,8 @@ fn search(
 }
 
 /// Bind the equality tests of `p` against `w`; check the tests that need no unbound
-/// variable. Relational tests with unbound operands are checked later by [`rels_hold`].
+/// variable. Relational tests with unbound operands are checked again by [`all_hold`]
+/// once every pattern has its WME.
 fn unify(p: &Pattern, w: &Wme, syms: &Symbols, b: &mut [Option<Symbol>]) -> bool {
     if p.acceptable != w.acceptable {
         return false;
@@ -200,25 +201,24 @@ pub fn rel_holds(r: Rel, val: Symbol, x: Symbol, syms: &Symbols) -> bool {
     }
 }
 
-fn rels_hold(p: &Pattern, b: &[Option<Symbol>], syms: &Symbols) -> bool {
-    // Every field value is known through the bindings only indirectly; re-derive it from
-    // the equality tests: the pattern's fields were unified, so a field with an Eq(Var)
-    // has that variable's value. Fields without one had their non-variable tests checked.
-    for tests in p.fields() {
-        let val = tests.iter().find_map(|t| match t {
-            Test::Eq(Operand::Var(v)) => b[*v as usize],
-            Test::Eq(Operand::Const(c)) => Some(*c),
-            _ => None,
-        });
-        if let Some(val) = val {
-            for t in tests {
-                if !field_ok(t, val, syms, b, false) {
-                    return false;
-                }
-            }
-        }
-    }
-    true
+/// Whether every pattern of `pos` holds, with all its tests, for the WME chosen for it,
+/// now that the bindings are complete (a relational test may name a variable bound by a
+/// later pattern, and the field it tests need not have an equality test; such a test on
+/// a variable nothing binds fails).
+fn all_hold(
+    pos: &[&Pattern],
+    chosen: &[usize],
+    wmes: &[(WmeId, Wme)],
+    syms: &Symbols,
+    b: &[Option<Symbol>],
+) -> bool {
+    pos.iter().zip(chosen).all(|(p, &k)| {
+        let w = &wmes[k].1;
+        p.fields()
+            .into_iter()
+            .zip([w.id, w.attr, w.value])
+            .all(|(tests, val)| tests.iter().all(|t| field_ok(t, val, syms, b, false)))
+    })
 }
 
 /// Whether the negation `c` holds (positive conditions hold trivially here).
@@ -247,27 +247,30 @@ fn exists(
 ) -> bool {
     fn go(
         pos: &[&Pattern],
-        i: usize,
         conds: &[Cond],
         wmes: &[(WmeId, Wme)],
         syms: &Symbols,
         b: &mut Vec<Option<Symbol>>,
+        chosen: &mut Vec<usize>,
     ) -> bool {
+        let i = chosen.len();
         if i == pos.len() {
-            return pos.iter().all(|p| rels_hold(p, b, syms))
+            return all_hold(pos, chosen, wmes, syms, b)
                 && conds.iter().all(|c| negation_holds(c, wmes, syms, b));
         }
-        for (_, w) in wmes {
+        for (k, (_, w)) in wmes.iter().enumerate() {
             let saved = b.clone();
-            if unify(pos[i], w, syms, b) && go(pos, i + 1, conds, wmes, syms, b) {
+            chosen.push(k);
+            if unify(pos[i], w, syms, b) && go(pos, conds, wmes, syms, b, chosen) {
                 return true;
             }
+            chosen.pop();
             *b = saved;
         }
         false
     }
     let mut b = b.to_vec();
-    go(&pos, 0, conds, wmes, syms, &mut b)
+    go(&pos, conds, wmes, syms, &mut b, &mut Vec::new())
 }
 
 /// The variable bindings of a match: for each variable bound by a top-level positive

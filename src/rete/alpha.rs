@@ -1,0 +1,444 @@
+//! The alpha network: constant tests on single WMEs, with hashed dispatch, and the alpha
+//! memories that hold the WMEs passing them, indexed by the fields the joins below hash on.
+//!
+//! An alpha memory is named by an [`AmemSpec`]: equality constants for some of the three
+//! fields plus the acceptable flag (the dispatch key: one hash probe per combination of
+//! constant fields in use finds every memory with that key), and the remaining tests on
+//! the WME alone (relations with constants, disjunctions, goal and impasse tests, and
+//! tests between two fields of the same WME). Equal specs share one memory.
+//!
+//! A memory keeps its WMEs in an *index* per set of fields that successor joins hash on
+//! (mask 0 is the plain list of all of them); each WME has one [`Entry`] per index, on an
+//! intrusive doubly-linked bucket list, so adding and removing a WME is O(1) per index.
+
+use super::cond::Rel;
+use super::naive::rel_holds;
+use super::store::{FxMap, NONE, Pool, Slots};
+use crate::wm::{Symbol, Symbols, Wme, WmeId, WorkingMemory};
+
+/// Join-key values, by field position (id, attr, value); unused positions hold [`PAD`].
+pub(crate) type Key = [Symbol; 3];
+
+/// Filler for key positions a key does not use.
+pub(crate) const PAD: Symbol = Symbol::Int(0);
+
+/// The three fields of a WME, in order.
+#[inline]
+pub(crate) fn fields(w: &Wme) -> [Symbol; 3] {
+    [w.id, w.attr, w.value]
+}
+
+/// The key of `f` restricted to the fields in `mask` (bit 0 id, bit 1 attr, bit 2 value).
+#[inline]
+pub(crate) fn masked(f: [Symbol; 3], mask: u8) -> Key {
+    let pick = |i: usize| if mask & (1 << i) != 0 { f[i] } else { PAD };
+    [pick(0), pick(1), pick(2)]
+}
+
+/// A test of one field against constants.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum ConstTest {
+    /// Equal to a constant (a second equality; the first is in the dispatch key).
+    Eq(Symbol),
+    /// `field REL constant`.
+    Rel(Rel, Symbol),
+    /// One of these constants.
+    OneOf(Box<[Symbol]>),
+    /// A goal (state) identifier.
+    Goal,
+    /// An impasse identifier.
+    Impasse,
+    /// Never holds: a relational test whose variable nothing in scope binds.
+    Never,
+}
+
+/// A test on one WME that needs no other WME.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum AlphaTest {
+    /// A test of `field` against constants.
+    Const {
+        /// 0 id, 1 attr, 2 value.
+        field: u8,
+        /// The test.
+        test: ConstTest,
+    },
+    /// `field[val] REL field[other]` (equality when `rel` is `None`): a variable bound by
+    /// another field of the same pattern.
+    Intra {
+        /// The tested field.
+        val: u8,
+        /// The relation (`None`: equality).
+        rel: Option<Rel>,
+        /// The field that binds the variable.
+        other: u8,
+    },
+}
+
+/// What an alpha memory accepts.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub(crate) struct AmemSpec {
+    /// Matches acceptable-preference WMEs (and only those) when set.
+    pub acceptable: bool,
+    /// Equality constants per field (the dispatch key).
+    pub consts: [Option<Symbol>; 3],
+    /// The other tests.
+    pub tests: Vec<AlphaTest>,
+}
+
+impl AmemSpec {
+    fn mask(&self) -> u8 {
+        (0..3).filter(|&i| self.consts[i].is_some()).fold(0, |m, i| m | (1 << i))
+    }
+
+    fn dispatch_key(&self) -> (u8, bool, Key) {
+        let f = [0, 1, 2].map(|i| self.consts[i].unwrap_or(PAD));
+        (self.mask(), self.acceptable, f)
+    }
+
+    /// Whether `w` passes every test (constants included).
+    pub(crate) fn accepts(&self, w: &Wme, syms: &Symbols) -> bool {
+        let f = fields(w);
+        w.acceptable == self.acceptable
+            && (0..3).all(|i| self.consts[i].is_none_or(|c| c == f[i]))
+            && self.passes(w, syms)
+    }
+
+    /// Whether `w` passes the non-key tests.
+    #[inline]
+    pub(crate) fn passes(&self, w: &Wme, syms: &Symbols) -> bool {
+        let f = fields(w);
+        self.tests.iter().all(|t| match t {
+            AlphaTest::Const { field, test } => {
+                let v = f[*field as usize];
+                match test {
+                    ConstTest::Eq(c) => v == *c,
+                    ConstTest::Rel(r, c) => rel_holds(*r, v, *c, syms),
+                    ConstTest::OneOf(cs) => cs.contains(&v),
+                    ConstTest::Goal => syms.is_goal(v),
+                    ConstTest::Impasse => syms.is_impasse(v),
+                    ConstTest::Never => false,
+                }
+            }
+            AlphaTest::Intra { val, rel, other } => {
+                let (a, b) = (f[*val as usize], f[*other as usize]);
+                match rel {
+                    None => a == b,
+                    Some(r) => rel_holds(*r, a, b, syms),
+                }
+            }
+        })
+    }
+}
+
+/// An alpha memory.
+#[derive(Clone, Debug)]
+pub(crate) struct Amem {
+    /// What it accepts.
+    pub spec: AmemSpec,
+    /// Number of WMEs in it.
+    pub count: u32,
+    /// Its indexes; the first has mask 0 (all WMEs, one bucket).
+    pub indexes: Vec<u32>,
+    /// Head of the list of beta nodes currently linked as its successors (right
+    /// unlinking: a node is linked only while its left memory is non-empty).
+    pub succ: u32,
+    /// Number of beta nodes reading it.
+    pub refs: u32,
+}
+
+/// One index of an alpha memory: its WMEs bucketed by the fields in `mask`.
+#[derive(Clone, Debug)]
+pub(crate) struct AIndex {
+    /// The memory.
+    pub amem: u32,
+    /// Hashed fields (bit 0 id, 1 attr, 2 value).
+    pub mask: u8,
+    /// Number of beta nodes using it.
+    pub users: u32,
+    /// For mask 0, the single bucket.
+    pub all: u32,
+}
+
+/// A WME's place in one index.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Entry {
+    /// The WME.
+    pub wme: u32,
+    /// Next entry in the bucket.
+    pub next: u32,
+    /// Previous entry in the bucket.
+    pub prev: u32,
+    /// The bucket.
+    pub bucket: u32,
+    /// The index.
+    pub index: u32,
+    /// Next entry of the same WME (its entries in all indexes).
+    pub next_of_wme: u32,
+}
+
+/// A bucket of an index: entries whose hashed fields are equal.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct ABucket {
+    /// First entry.
+    pub head: u32,
+    /// Number of entries.
+    pub len: u32,
+}
+
+/// The alpha network.
+#[derive(Default)]
+pub(crate) struct AlphaNet {
+    /// Alpha memories.
+    pub amems: Slots<Amem>,
+    /// Their indexes.
+    pub indexes: Slots<AIndex>,
+    /// Index entries.
+    pub entries: Pool<Entry>,
+    /// Index buckets.
+    pub buckets: Pool<ABucket>,
+    /// (index, key) → bucket, for hashed indexes.
+    pub map: FxMap<(u32, Key), u32>,
+    /// Per WME (by arena index): head of its entry list.
+    pub wme_entries: Vec<u32>,
+    dispatch: FxMap<(u8, bool, Key), Vec<u32>>,
+    mask_users: [u32; 8],
+    used_masks: Vec<u8>,
+    by_spec: FxMap<AmemSpec, u32>,
+}
+
+impl AlphaNet {
+    /// Put `w` into every memory whose tests it passes; push those memories on `out`.
+    pub(crate) fn add_wme(&mut self, w: WmeId, wme: &Wme, syms: &Symbols, out: &mut Vec<u32>) {
+        let start = out.len();
+        let f = fields(wme);
+        for &m in &self.used_masks {
+            if let Some(list) = self.dispatch.get(&(m, wme.acceptable, masked(f, m))) {
+                for &a in list {
+                    if self.amems[a].spec.passes(wme, syms) {
+                        out.push(a);
+                    }
+                }
+            }
+        }
+        if self.wme_entries.len() <= w.0 as usize {
+            self.wme_entries.resize(w.0 as usize + 1, NONE);
+        }
+        for i in start..out.len() {
+            self.insert(out[i], w, wme);
+        }
+    }
+
+    /// Take `w` out of every memory; push the memories it was in on `out`.
+    pub(crate) fn remove_wme(&mut self, w: WmeId, wme: &Wme, out: &mut Vec<u32>) {
+        let Some(head) = self.wme_entries.get_mut(w.0 as usize) else { return };
+        let mut e = std::mem::replace(head, NONE);
+        while e != NONE {
+            let next = self.entries[e].next_of_wme;
+            let index = self.entries[e].index;
+            if self.indexes[index].mask == 0 {
+                let a = self.indexes[index].amem;
+                self.amems[a].count -= 1;
+                out.push(a);
+            }
+            self.unlink_entry(e, wme);
+            e = next;
+        }
+    }
+
+    fn insert(&mut self, a: u32, w: WmeId, wme: &Wme) {
+        self.amems[a].count += 1;
+        for i in 0..self.amems[a].indexes.len() {
+            let index = self.amems[a].indexes[i];
+            self.insert_entry(index, w, wme);
+        }
+    }
+
+    fn insert_entry(&mut self, index: u32, w: WmeId, wme: &Wme) {
+        let b = self.bucket_for(index, wme);
+        let head = self.buckets[b].head;
+        let e = self.entries.alloc(Entry {
+            wme: w.0,
+            next: head,
+            prev: NONE,
+            bucket: b,
+            index,
+            next_of_wme: self.wme_entries[w.0 as usize],
+        });
+        if head != NONE {
+            self.entries[head].prev = e;
+        }
+        self.buckets[b].head = e;
+        self.buckets[b].len += 1;
+        self.wme_entries[w.0 as usize] = e;
+    }
+
+    fn bucket_for(&mut self, index: u32, wme: &Wme) -> u32 {
+        let ix = &self.indexes[index];
+        if ix.mask == 0 {
+            return ix.all;
+        }
+        let key = (index, masked(fields(wme), ix.mask));
+        if let Some(&b) = self.map.get(&key) {
+            return b;
+        }
+        let b = self.buckets.alloc(ABucket { head: NONE, len: 0 });
+        self.map.insert(key, b);
+        b
+    }
+
+    /// Unlink entry `e` from its bucket (not from its WME's list) and free it.
+    fn unlink_entry(&mut self, e: u32, wme: &Wme) {
+        let Entry { next, prev, bucket, index, .. } = self.entries[e];
+        if prev != NONE {
+            self.entries[prev].next = next;
+        } else {
+            self.buckets[bucket].head = next;
+        }
+        if next != NONE {
+            self.entries[next].prev = prev;
+        }
+        self.buckets[bucket].len -= 1;
+        let mask = self.indexes[index].mask;
+        if self.buckets[bucket].len == 0 && mask != 0 {
+            self.map.remove(&(index, masked(fields(wme), mask)));
+            self.buckets.free(bucket);
+        }
+        self.entries.free(e);
+    }
+
+    /// The bucket of `index` holding WMEs with key `key`, if any.
+    #[inline]
+    pub(crate) fn bucket(&self, index: u32, key: &Key) -> Option<u32> {
+        let ix = &self.indexes[index];
+        if ix.mask == 0 { Some(ix.all) } else { self.map.get(&(index, *key)).copied() }
+    }
+
+    /// The memory for `spec`, made (and filled from `live`) if new; counts one more user.
+    pub(crate) fn acquire<'w>(
+        &mut self,
+        spec: AmemSpec,
+        live: impl Iterator<Item = (WmeId, &'w Wme)>,
+        syms: &Symbols,
+    ) -> u32 {
+        if let Some(&a) = self.by_spec.get(&spec) {
+            self.amems[a].refs += 1;
+            return a;
+        }
+        let a = self.amems.alloc(Amem {
+            spec: spec.clone(),
+            count: 0,
+            indexes: Vec::new(),
+            succ: NONE,
+            refs: 1,
+        });
+        let all = self.buckets.alloc(ABucket { head: NONE, len: 0 });
+        let ix = self.indexes.alloc(AIndex { amem: a, mask: 0, users: 1, all });
+        self.amems[a].indexes.push(ix);
+        let (m, _, _) = spec.dispatch_key();
+        self.dispatch.entry(spec.dispatch_key()).or_default().push(a);
+        self.mask_users[m as usize] += 1;
+        self.refresh_masks();
+        self.by_spec.insert(spec, a);
+        for (w, wme) in live {
+            if self.amems[a].spec.accepts(wme, syms) {
+                if self.wme_entries.len() <= w.0 as usize {
+                    self.wme_entries.resize(w.0 as usize + 1, NONE);
+                }
+                self.insert(a, w, wme);
+            }
+        }
+        a
+    }
+
+    fn refresh_masks(&mut self) {
+        self.used_masks = (0..8u8).filter(|&m| self.mask_users[m as usize] > 0).collect();
+    }
+
+    /// The index of memory `a` on `mask`, made (and filled) if new; counts one more user.
+    pub(crate) fn acquire_index(&mut self, a: u32, mask: u8, wm: &WorkingMemory) -> u32 {
+        for &ix in &self.amems[a].indexes {
+            if self.indexes[ix].mask == mask {
+                self.indexes[ix].users += 1;
+                return ix;
+            }
+        }
+        let ix = self.indexes.alloc(AIndex { amem: a, mask, users: 1, all: NONE });
+        self.amems[a].indexes.push(ix);
+        let mut e = self.buckets[self.indexes[self.amems[a].indexes[0]].all].head;
+        while e != NONE {
+            let w = WmeId(self.entries[e].wme);
+            self.insert_entry(ix, w, wm.wme(w));
+            e = self.entries[e].next;
+        }
+        ix
+    }
+
+    /// One user fewer for index `ix`; a hashed index nobody uses is dropped.
+    pub(crate) fn release_index(&mut self, ix: u32, wm: &WorkingMemory) {
+        self.indexes[ix].users -= 1;
+        if self.indexes[ix].users > 0 || self.indexes[ix].mask == 0 {
+            return;
+        }
+        let a = self.indexes[ix].amem;
+        self.drop_entries_of(&[ix], a, wm);
+        self.amems[a].indexes.retain(|&i| i != ix);
+        self.indexes.free(ix);
+    }
+
+    /// Remove the entries of the indexes `ixs` (all of memory `a`'s or some) from the
+    /// WMEs' lists and the buckets.
+    fn drop_entries_of(&mut self, ixs: &[u32], a: u32, wm: &WorkingMemory) {
+        let all = self.indexes[self.amems[a].indexes[0]].all;
+        let mut wmes = Vec::with_capacity(self.buckets[all].len as usize);
+        let mut e = self.buckets[all].head;
+        while e != NONE {
+            wmes.push(self.entries[e].wme);
+            e = self.entries[e].next;
+        }
+        for w in wmes {
+            let wme = *wm.wme(WmeId(w));
+            let mut prev = NONE;
+            let mut e = self.wme_entries[w as usize];
+            while e != NONE {
+                let next = self.entries[e].next_of_wme;
+                if ixs.contains(&self.entries[e].index) {
+                    if prev == NONE {
+                        self.wme_entries[w as usize] = next;
+                    } else {
+                        self.entries[prev].next_of_wme = next;
+                    }
+                    self.unlink_entry(e, &wme);
+                } else {
+                    prev = e;
+                }
+                e = next;
+            }
+        }
+    }
+
+    /// One user fewer for memory `a`; a memory nobody reads is dropped with its WMEs.
+    pub(crate) fn release(&mut self, a: u32, wm: &WorkingMemory) {
+        self.amems[a].refs -= 1;
+        if self.amems[a].refs > 0 {
+            return;
+        }
+        let ixs = self.amems[a].indexes.clone();
+        self.drop_entries_of(&ixs, a, wm);
+        let all = self.indexes[ixs[0]].all;
+        self.buckets.free(all);
+        for ix in ixs {
+            self.indexes.free(ix);
+        }
+        let amem = self.amems.free(a).expect("live memory");
+        let dk = amem.spec.dispatch_key();
+        if let Some(list) = self.dispatch.get_mut(&dk) {
+            list.retain(|&x| x != a);
+            if list.is_empty() {
+                self.dispatch.remove(&dk);
+            }
+        }
+        self.mask_users[dk.0 as usize] -= 1;
+        self.refresh_masks();
+        self.by_spec.remove(&amem.spec);
+    }
+}

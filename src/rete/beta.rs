@@ -1,0 +1,314 @@
+//! The beta network's nodes and their memories: what a node tests, where its tokens are
+//! kept (hashed on the node's join key), and right unlinking.
+//!
+//! Every beta node owns a left memory: the tokens its parent passed down to it. A join or
+//! negative node hashes that memory on the values its equality tests compare with the
+//! incoming WME, so a right activation (a new WME) looks up exactly the tokens it joins
+//! with; the alpha side is hashed on the same fields (see [`super::alpha`]). A node is
+//! linked into its alpha memory's successor list only while its left memory is non-empty
+//! (right unlinking), so a WME never visits a node that has nothing to join with.
+
+use super::alpha::{Key, PAD, fields};
+use super::cond::Rel;
+use super::naive::rel_holds;
+use super::network::Rete;
+use super::store::NONE;
+use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
+
+/// Where a variable's value is: field `field` of the WME matched by the positive join
+/// node at depth `depth` of the chain.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) struct Loc {
+    /// Depth of the node that matched the WME.
+    pub depth: u16,
+    /// 0 id, 1 attr, 2 value.
+    pub field: u8,
+}
+
+/// A join test that is not part of the hash key: `val REL x` (equality when `rel` is
+/// `None`), one side the incoming WME's `field`, the other a value bound above.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) struct BetaTest {
+    /// The incoming WME's field.
+    pub field: u8,
+    /// The relation (`None`: equality).
+    pub rel: Option<Rel>,
+    /// The value bound above.
+    pub loc: Loc,
+    /// Whether the incoming WME's field is the tested value (`field REL loc`); otherwise
+    /// the test was written on the earlier field (`loc REL field`).
+    pub wme_is_val: bool,
+}
+
+impl BetaTest {
+    /// Whether the test holds for WME field values `f` and the bound value `x`.
+    #[inline]
+    pub(crate) fn holds(&self, f: &[Symbol; 3], x: Symbol, syms: &Symbols) -> bool {
+        let a = f[self.field as usize];
+        let (val, other) = if self.wme_is_val { (a, x) } else { (x, a) };
+        match self.rel {
+            None => val == other,
+            Some(r) => rel_holds(r, val, other, syms),
+        }
+    }
+}
+
+/// What a join or negative node matches against.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub(crate) struct JoinSpec {
+    /// The alpha memory.
+    pub amem: u32,
+    /// The memory's index on `mask`.
+    pub index: u32,
+    /// The hashed fields of the incoming WME (bit 0 id, 1 attr, 2 value).
+    pub mask: u8,
+    /// For each hashed field, where the value it must equal is bound.
+    pub locs: [Loc; 3],
+    /// The remaining tests.
+    pub tests: Box<[BetaTest]>,
+}
+
+/// The kinds of beta node.
+#[derive(Clone, Debug)]
+pub(crate) enum Kind {
+    /// A positive join: extends tokens with WMEs of the alpha memory.
+    Join(JoinSpec),
+    /// A negated condition: passes tokens that no WME of the alpha memory joins with.
+    Neg(JoinSpec),
+    /// A conjunctive negation: passes tokens whose subnetwork (starting at `entry`,
+    /// ending in `partner`) has no result.
+    Ncc {
+        /// The first node of the subnetwork.
+        entry: u32,
+        /// The partner node collecting its results.
+        partner: u32,
+    },
+    /// The end of a conjunctive negation's subnetwork.
+    Partner {
+        /// Its conjunctive-negation node.
+        ncc: u32,
+    },
+    /// A production: its memory is the rule's match set.
+    Prod {
+        /// The rule.
+        rule: u32,
+        /// Per top-level positive pattern: (depth of its join node, its position in rule
+        /// order), deepest first, so one walk up a token collects the instantiation.
+        slots: Box<[(u16, u16)]>,
+    },
+}
+
+/// A bucket of a node's memory.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct BBucket {
+    /// First token.
+    pub head: u32,
+    /// Number of tokens.
+    pub len: u32,
+    /// Next bucket of the same node.
+    pub next: u32,
+    /// Previous bucket of the same node.
+    pub prev: u32,
+}
+
+/// A beta node.
+#[derive(Clone, Debug)]
+pub(crate) struct Node {
+    /// What it does.
+    pub kind: Kind,
+    /// Its parent (`NONE` at the top).
+    pub parent: u32,
+    /// Nodes it passes tokens to (for a conjunctive negation: not its subnetwork).
+    pub children: Vec<u32>,
+    /// Number of ancestors of its tokens.
+    pub depth: u16,
+    /// Number of tokens in its memory.
+    pub count: u32,
+    /// First bucket of its memory.
+    pub first_bucket: u32,
+    /// For a node whose memory is not hashed: its one bucket.
+    pub single: u32,
+    /// Next node in the alpha memory's successor list.
+    pub succ_next: u32,
+    /// Previous node in that list.
+    pub succ_prev: u32,
+    /// Whether it is in that list.
+    pub linked: bool,
+    /// Number of productions using it.
+    pub refs: u32,
+}
+
+impl Node {
+    /// The join spec of a join or negative node.
+    #[inline]
+    pub(crate) fn spec(&self) -> Option<&JoinSpec> {
+        match &self.kind {
+            Kind::Join(s) | Kind::Neg(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// The hashed fields of its memory (0: one bucket).
+    #[inline]
+    pub(crate) fn mask(&self) -> u8 {
+        self.spec().map_or(0, |s| s.mask)
+    }
+}
+
+impl Rete {
+    /// The value at `loc` for token `t` of a node at depth `depth`.
+    #[inline]
+    pub(crate) fn loc_value(&self, t: u32, depth: u16, loc: Loc, wm: &WorkingMemory) -> Symbol {
+        let holder = self.toks.up(t, depth - loc.depth - 1);
+        let w = wm.wme(WmeId(self.toks.pool[holder].wme));
+        fields(w)[loc.field as usize]
+    }
+
+    /// The join key of token `t` at `node` (for its memory bucket).
+    #[inline]
+    pub(crate) fn left_key(&self, node: u32, t: u32, wm: &WorkingMemory) -> Key {
+        let n = &self.nodes[node];
+        let Some(s) = n.spec() else { return [PAD; 3] };
+        let mut k = [PAD; 3];
+        for (f, slot) in k.iter_mut().enumerate() {
+            if s.mask & (1 << f) != 0 {
+                *slot = self.loc_value(t, n.depth, s.locs[f], wm);
+            }
+        }
+        k
+    }
+
+    /// Put token `t` into `node`'s memory under `key`; link the node to its alpha memory
+    /// if the memory was empty.
+    pub(crate) fn mem_insert(&mut self, node: u32, t: u32, key: &Key) {
+        let b = match self.nodes[node].single {
+            NONE => self.bucket_for(node, key),
+            b => b,
+        };
+        let head = self.buckets[b].head;
+        {
+            let tok = &mut self.toks.pool[t];
+            tok.mem_next = head;
+            tok.mem_prev = NONE;
+            tok.bucket = b;
+        }
+        if head != NONE {
+            self.toks.pool[head].mem_prev = t;
+        }
+        self.buckets[b].head = t;
+        self.buckets[b].len += 1;
+        let n = &mut self.nodes[node];
+        n.count += 1;
+        if n.count == 1 && n.spec().is_some() {
+            self.link(node);
+        }
+    }
+
+    fn bucket_for(&mut self, node: u32, key: &Key) -> u32 {
+        if let Some(&b) = self.left.get(&(node, *key)) {
+            return b;
+        }
+        let first = self.nodes[node].first_bucket;
+        let b = self.buckets.alloc(super::beta::BBucket { head: NONE, len: 0, next: first, prev: NONE });
+        if first != NONE {
+            self.buckets[first].prev = b;
+        }
+        self.nodes[node].first_bucket = b;
+        self.left.insert((node, *key), b);
+        b
+    }
+
+    /// Take token `t` out of its node's memory; unlink the node from its alpha memory if
+    /// the memory became empty. The token's ancestors must still be live (the key of an
+    /// emptied bucket is recomputed from them).
+    pub(crate) fn mem_remove(&mut self, t: u32, wm: &WorkingMemory) {
+        let tok = self.toks.pool[t];
+        let (node, b) = (tok.node, tok.bucket);
+        if tok.mem_prev != NONE {
+            self.toks.pool[tok.mem_prev].mem_next = tok.mem_next;
+        } else {
+            self.buckets[b].head = tok.mem_next;
+        }
+        if tok.mem_next != NONE {
+            self.toks.pool[tok.mem_next].mem_prev = tok.mem_prev;
+        }
+        self.buckets[b].len -= 1;
+        if self.buckets[b].len == 0 && self.nodes[node].single != b {
+            let key = self.left_key(node, t, wm);
+            self.left.remove(&(node, key));
+            let BBucket { next, prev, .. } = self.buckets[b];
+            if prev != NONE {
+                self.buckets[prev].next = next;
+            } else {
+                self.nodes[node].first_bucket = next;
+            }
+            if next != NONE {
+                self.buckets[next].prev = prev;
+            }
+            self.buckets.free(b);
+        }
+        let n = &mut self.nodes[node];
+        n.count -= 1;
+        if n.count == 0 && n.linked {
+            self.unlink(node);
+        }
+    }
+
+    /// The tokens of `node`'s memory, in bucket order.
+    pub(crate) fn memory(&self, node: u32) -> Vec<u32> {
+        let mut out = Vec::with_capacity(self.nodes[node].count as usize);
+        let mut b = self.nodes[node].first_bucket;
+        while b != NONE {
+            let mut t = self.buckets[b].head;
+            while t != NONE {
+                out.push(t);
+                t = self.toks.pool[t].mem_next;
+            }
+            b = self.buckets[b].next;
+        }
+        out
+    }
+
+    /// Relink `node` into its alpha memory's successor list.
+    fn link(&mut self, node: u32) {
+        let a = self.nodes[node].spec().expect("join or negative node").amem;
+        let head = self.alpha.amems[a].succ;
+        if head != NONE {
+            self.nodes[head].succ_prev = node;
+        }
+        let n = &mut self.nodes[node];
+        n.succ_next = head;
+        n.succ_prev = NONE;
+        n.linked = true;
+        self.alpha.amems[a].succ = node;
+        self.counters.relinks += 1;
+    }
+
+    /// Take `node` out of its alpha memory's successor list.
+    pub(crate) fn unlink(&mut self, node: u32) {
+        let a = self.nodes[node].spec().expect("join or negative node").amem;
+        let (next, prev) = (self.nodes[node].succ_next, self.nodes[node].succ_prev);
+        if prev != NONE {
+            self.nodes[prev].succ_next = next;
+        } else {
+            self.alpha.amems[a].succ = next;
+        }
+        if next != NONE {
+            self.nodes[next].succ_prev = prev;
+        }
+        let n = &mut self.nodes[node];
+        n.linked = false;
+        n.succ_next = NONE;
+        n.succ_prev = NONE;
+    }
+
+    /// The nodes linked to alpha memory `a`, into `out`.
+    pub(crate) fn successors(&self, a: u32, out: &mut Vec<u32>) {
+        out.clear();
+        let mut n = self.alpha.amems[a].succ;
+        while n != NONE {
+            out.push(n);
+            n = self.nodes[n].succ_next;
+        }
+    }
+}

@@ -1,0 +1,97 @@
+//! Positive join nodes: a token meets the WMEs of an alpha memory.
+//!
+//! Both memories are hashed on the join's equality tests, so an activation from either
+//! side visits only the partners whose key values are equal; the remaining tests
+//! (relations between variables, second equalities on one field) are checked per pair.
+
+use super::alpha::{Key, fields, masked};
+use super::beta::Kind;
+use super::network::Rete;
+use super::store::NONE;
+use super::Ctx;
+use crate::wm::{Symbol, WmeId};
+
+impl Rete {
+    /// Whether WME fields `f` pass the non-key tests of join or negative `node` against
+    /// token `t`.
+    #[inline]
+    pub(crate) fn join_tests(&self, node: u32, t: u32, f: &[Symbol; 3], cx: &Ctx) -> bool {
+        let n = &self.nodes[node];
+        let Some(s) = n.spec() else { return true };
+        s.tests.iter().all(|bt| bt.holds(f, self.loc_value(t, n.depth, bt.loc, cx.wm), cx.syms))
+    }
+
+    /// The alpha-side bucket of join or negative `node` for key `key`.
+    #[inline]
+    pub(crate) fn right_bucket(&self, node: u32, key: &Key) -> Option<u32> {
+        let s = self.nodes[node].spec()?;
+        if self.alpha.amems[s.amem].count == 0 {
+            return None;
+        }
+        self.alpha.bucket(s.index, key)
+    }
+
+    /// The left-memory bucket of `node` for a WME with fields `f`.
+    #[inline]
+    pub(crate) fn left_bucket(&self, node: u32, f: &[Symbol; 3]) -> Option<u32> {
+        let n = &self.nodes[node];
+        if n.single != NONE {
+            return Some(n.single);
+        }
+        self.left.get(&(node, masked(*f, n.mask()))).copied()
+    }
+
+    /// A token arrives at join `node`: store it, then join it with the matching WMEs.
+    pub(crate) fn join_left(&mut self, node: u32, t: u32, cx: &Ctx) {
+        let key = self.left_key(node, t, cx.wm);
+        self.mem_insert(node, t, &key);
+        let Some(b) = self.right_bucket(node, &key) else { return };
+        let mut e = self.alpha.buckets[b].head;
+        while e != NONE {
+            let next = self.alpha.entries[e].next;
+            let w = self.alpha.entries[e].wme;
+            if self.join_tests(node, t, &fields(cx.wm.wme(WmeId(w))), cx) {
+                self.emit_children(node, t, w, cx);
+            }
+            e = next;
+        }
+    }
+
+    /// WME `w` (fields `f`) arrives at join `node`: join it with the matching tokens that
+    /// were there before this call.
+    pub(crate) fn join_right(&mut self, node: u32, w: u32, f: &[Symbol; 3], cx: &Ctx) {
+        let Some(b) = self.left_bucket(node, f) else { return };
+        let mut t = self.buckets[b].head;
+        while t != NONE {
+            let next = self.toks.pool[t].mem_next;
+            if self.toks.pool[t].epoch != self.epoch && self.join_tests(node, t, f, cx) {
+                self.emit_children(node, t, w, cx);
+            }
+            t = next;
+        }
+    }
+
+    /// Pass every token `parent` would emit to the new node `child` alone (a node added
+    /// below an existing one gets the matches from above).
+    pub(crate) fn feed(&mut self, parent: u32, child: u32, cx: &Ctx) {
+        let is_join = matches!(self.nodes[parent].kind, Kind::Join(_));
+        let passes = matches!(self.nodes[parent].kind, Kind::Neg(_) | Kind::Ncc { .. });
+        for t in self.memory(parent) {
+            if is_join {
+                let key = self.left_key(parent, t, cx.wm);
+                let Some(b) = self.right_bucket(parent, &key) else { continue };
+                let mut e = self.alpha.buckets[b].head;
+                while e != NONE {
+                    let next = self.alpha.entries[e].next;
+                    let w = self.alpha.entries[e].wme;
+                    if self.join_tests(parent, t, &fields(cx.wm.wme(WmeId(w))), cx) {
+                        self.activate(child, t, w, cx);
+                    }
+                    e = next;
+                }
+            } else if passes && self.toks.pool[t].count == 0 {
+                self.activate(child, t, NONE, cx);
+            }
+        }
+    }
+}

@@ -1,0 +1,270 @@
+//! The [`Rete`]: the matcher that owns the alpha and beta networks, and the entry points
+//! that turn WME additions and removals into activations.
+//!
+//! A WME addition goes through three steps: the alpha network files the WME into every
+//! alpha memory whose constant tests it passes; then each join or negative node linked to
+//! one of those memories is right-activated; tokens flow down by left activations to the
+//! production nodes, which record match-set changes. A removal takes the WME out of its
+//! alpha memories, deletes every token built on it (and the tokens below them), and
+//! re-checks the negative nodes it blocked.
+//!
+//! ```
+//! use cognicell::rete::{Cond, Matcher, MatchChange, Operand, Pattern, Rete, Rule, Test};
+//! use cognicell::rete::Ctx;
+//! use cognicell::wm::{Symbols, WorkingMemory};
+//!
+//! // sp {p (<b> ^on <t>) (<t> ^clear yes) --> ...}
+//! let mut syms = Symbols::new();
+//! let (on, clear, yes) = (syms.str("on"), syms.str("clear"), syms.str("yes"));
+//! let var = |v| vec![Test::Eq(Operand::Var(v))];
+//! let konst = |s| vec![Test::Eq(Operand::Const(s))];
+//! let rule = Rule {
+//!     name: "p".into(),
+//!     conds: vec![
+//!         Cond::Pos(Pattern { id: var(0), attr: konst(on), value: var(1), acceptable: false }),
+//!         Cond::Pos(Pattern { id: var(1), attr: konst(clear), value: konst(yes), acceptable: false }),
+//!     ],
+//!     nvars: 2,
+//!     var_names: vec!["<b>".into(), "<t>".into()],
+//! };
+//! let mut wm = WorkingMemory::new();
+//! let mut rete = Rete::new();
+//! let p = rete.add_rule(rule, &Ctx::new(&wm, &syms));
+//! let (b1, t1) = (syms.new_id('b'), syms.new_id('t'));
+//! let w1 = wm.add(b1, on, t1, false);
+//! rete.add_wme(w1, &Ctx::new(&wm, &syms));
+//! let w2 = wm.add(t1, clear, yes, false);
+//! rete.add_wme(w2, &Ctx::new(&wm, &syms));
+//! let mut changes = Vec::new();
+//! rete.take_changes(&mut changes);
+//! assert!(matches!(&changes[..], [MatchChange::Assert { rule, token }]
+//!     if *rule == p && token.wmes[..] == [w1, w2]));
+//! assert_eq!(rete.match_set(p).len(), 1);
+//! ```
+
+use super::alpha::{AlphaNet, Key, fields};
+use super::beta::{BBucket, Kind, Node};
+use super::build::ShareKey;
+use super::cond::Rule;
+use super::stats::Counters;
+use super::store::{FxMap, NONE, Pool, Slots};
+use super::token::Tokens;
+use super::{Ctx, MatchChange, Matcher, RuleId, Token};
+use crate::wm::WmeId;
+
+/// A production as the network holds it.
+pub(crate) struct Prod {
+    /// The rule as given.
+    pub rule: Rule,
+    /// Its production node.
+    pub pnode: u32,
+    /// Every node it uses, in the order it acquired them (top down; a conjunctive
+    /// negation's subnetwork right after its node).
+    pub nodes: Vec<u32>,
+    /// How each node came from the rule, for [`Rete::describe`].
+    pub steps: Vec<super::build::Step>,
+}
+
+/// The RETE matcher (Doorenbos's network with hashed memories on every equality join,
+/// right unlinking, node sharing and cost-based join order). See the module docs.
+pub struct Rete {
+    pub(crate) alpha: AlphaNet,
+    pub(crate) nodes: Slots<Node>,
+    pub(crate) toks: Tokens,
+    pub(crate) buckets: Pool<BBucket>,
+    /// (node, key) → bucket of the node's memory, for hashed memories.
+    pub(crate) left: FxMap<(u32, Key), u32>,
+    pub(crate) prods: Vec<Option<Prod>>,
+    pub(crate) share: FxMap<ShareKey, u32>,
+    /// Which WMEs (by arena index) the network holds.
+    pub(crate) known: Vec<bool>,
+    pub(crate) changes: Vec<MatchChange>,
+    /// Start of the changes of the current call (normalised when it ends).
+    pub(crate) mark: usize,
+    pub(crate) epoch: u32,
+    pub(crate) counters: Counters,
+    pub(crate) canonical: bool,
+    scratch_amems: Vec<u32>,
+    scratch_succ: Vec<u32>,
+}
+
+impl Default for Rete {
+    fn default() -> Self {
+        Rete::new()
+    }
+}
+
+impl Rete {
+    /// An empty network.
+    pub fn new() -> Rete {
+        Rete {
+            alpha: AlphaNet::default(),
+            nodes: Slots::default(),
+            toks: Tokens::default(),
+            buckets: Pool::default(),
+            left: FxMap::default(),
+            prods: Vec::new(),
+            share: FxMap::default(),
+            known: Vec::new(),
+            changes: Vec::new(),
+            mark: 0,
+            epoch: 1,
+            counters: Counters::default(),
+            canonical: true,
+            scratch_amems: Vec::new(),
+            scratch_succ: Vec::new(),
+        }
+    }
+
+    /// Choose whether the changes of each call are put in canonical order (the default):
+    /// per rule, retractions before assertions, each sorted by token, with an assertion
+    /// and retraction of the same token in one call cancelled — exactly the order
+    /// [`super::naive::NaiveMatcher`] reports. Without it the order is still
+    /// deterministic (the order of activations), and a little cheaper.
+    pub fn set_canonical_order(&mut self, on: bool) {
+        self.canonical = on;
+    }
+
+    /// Start a call: a new epoch for the tokens it makes.
+    pub(crate) fn begin(&mut self) {
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            // After 2^32 calls: old epochs could be mistaken for the current one.
+            for i in 0..self.toks.pool.capacity() as u32 {
+                self.toks.pool[i].epoch = 0;
+            }
+            self.epoch = 1;
+        }
+    }
+
+    /// Make a token of `node` under `parent` with `wme` and left-activate the node.
+    pub(crate) fn activate(&mut self, node: u32, parent: u32, wme: u32, cx: &Ctx) {
+        let t = self.toks.make(node, parent, wme, self.epoch);
+        self.counters.left_activations += 1;
+        match self.nodes[node].kind {
+            Kind::Join(_) => self.join_left(node, t, cx),
+            Kind::Neg(_) => self.neg_left(node, t, cx),
+            Kind::Ncc { .. } => self.ncc_left(node, t, cx),
+            Kind::Partner { .. } => self.partner_left(node, t, cx),
+            Kind::Prod { .. } => self.prod_left(node, t, cx),
+        }
+    }
+
+    /// Pass token `t` extended by `wme` to every child of `node`.
+    #[inline]
+    pub(crate) fn emit_children(&mut self, node: u32, t: u32, wme: u32, cx: &Ctx) {
+        let n = self.nodes[node].children.len();
+        for i in 0..n {
+            let c = self.nodes[node].children[i];
+            self.activate(c, t, wme, cx);
+        }
+    }
+
+    /// The WMEs the network holds, with their contents.
+    pub(crate) fn live_wmes<'a>(
+        known: &'a [bool],
+        cx: &'a Ctx,
+    ) -> impl Iterator<Item = (WmeId, &'a crate::wm::Wme)> + 'a {
+        known
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| **k)
+            .map(move |(i, _)| (WmeId(i as u32), cx.wm.wme(WmeId(i as u32))))
+    }
+
+    fn wme_added(&mut self, w: WmeId, cx: &Ctx) {
+        let i = w.0 as usize;
+        if self.known.len() <= i {
+            self.known.resize(i + 1, false);
+            self.toks.by_wme.resize(i + 1, NONE);
+        }
+        if self.known[i] {
+            return;
+        }
+        self.known[i] = true;
+        self.begin();
+        let wme = *cx.wm.wme(w);
+        let mut amems = std::mem::take(&mut self.scratch_amems);
+        let mut succ = std::mem::take(&mut self.scratch_succ);
+        amems.clear();
+        self.alpha.add_wme(w, &wme, cx.syms, &mut amems);
+        let f = fields(&wme);
+        for &a in &amems {
+            self.successors(a, &mut succ);
+            for &n in &succ {
+                self.counters.right_activations += 1;
+                match self.nodes[n].kind {
+                    Kind::Join(_) => self.join_right(n, w.0, &f, cx),
+                    Kind::Neg(_) => self.neg_right(n, &f, cx),
+                    _ => {}
+                }
+            }
+        }
+        self.scratch_amems = amems;
+        self.scratch_succ = succ;
+        self.finish_call();
+    }
+
+    fn wme_removed(&mut self, w: WmeId, cx: &Ctx) {
+        let i = w.0 as usize;
+        if !self.known.get(i).copied().unwrap_or(false) {
+            return;
+        }
+        self.begin();
+        let wme = *cx.wm.wme(w);
+        let mut amems = std::mem::take(&mut self.scratch_amems);
+        let mut succ = std::mem::take(&mut self.scratch_succ);
+        amems.clear();
+        self.alpha.remove_wme(w, &wme, &mut amems);
+        while self.toks.by_wme[i] != NONE {
+            let t = self.toks.by_wme[i];
+            self.delete_subtree(t, cx);
+        }
+        let f = fields(&wme);
+        for &a in &amems {
+            self.successors(a, &mut succ);
+            for &n in &succ {
+                if let Kind::Neg(_) = self.nodes[n].kind {
+                    self.neg_removed(n, &f, cx);
+                }
+            }
+        }
+        self.known[i] = false;
+        self.scratch_amems = amems;
+        self.scratch_succ = succ;
+        self.finish_call();
+    }
+}
+
+impl Matcher for Rete {
+    fn add_rule(&mut self, rule: Rule, ctx: &Ctx) -> RuleId {
+        self.begin();
+        let id = self.build(rule, ctx);
+        self.finish_call();
+        id
+    }
+
+    fn remove_rule(&mut self, id: RuleId, ctx: &Ctx) {
+        self.begin();
+        self.excise(id, ctx);
+        self.finish_call();
+    }
+
+    fn add_wme(&mut self, w: WmeId, ctx: &Ctx) {
+        self.wme_added(w, ctx);
+    }
+
+    fn remove_wme(&mut self, w: WmeId, ctx: &Ctx) {
+        self.wme_removed(w, ctx);
+    }
+
+    fn take_changes(&mut self, out: &mut Vec<MatchChange>) {
+        out.append(&mut self.changes);
+        self.mark = 0;
+    }
+
+    fn match_set(&self, rule: RuleId) -> Vec<Token> {
+        let Some(Some(p)) = self.prods.get(rule.0 as usize) else { return Vec::new() };
+        self.memory(p.pnode).into_iter().map(|t| Token { wmes: self.token_wmes(p.pnode, t) }).collect()
+    }
+}

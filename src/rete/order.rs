@@ -1,0 +1,218 @@
+//! Join ordering: the order in which a production's conditions become nodes.
+//!
+//! Conditions form a set, so any order has the same meaning; the order only decides how
+//! many partial matches the network builds. The planner is greedy: at each step it takes
+//! the positive pattern with the smallest estimated number of matches per incoming token
+//! given the variables bound so far (a pattern whose fields are all known is a check;
+//! one reached by a bound value through a constant attribute is a hashed lookup; a
+//! pattern connected to nothing is a cross product and comes last), breaking ties in
+//! favour of the object bound most recently (so an object's attributes are tested
+//! together) and then by rule order. A negation is placed as soon as every variable it
+//! shares with the enclosing conditions is bound.
+
+use super::cond::{Cond, Operand, Pattern, Test, Var};
+
+/// How a field of a pattern is known when the pattern is joined.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Known {
+    Const,
+    Bound,
+    Free,
+}
+
+fn field_known(tests: &[Test], bound: &[bool]) -> Known {
+    let mut k = Known::Free;
+    for t in tests {
+        match t {
+            Test::Eq(Operand::Const(_)) => return Known::Const,
+            Test::Eq(Operand::Var(v)) if bound[*v as usize] => k = Known::Bound,
+            _ => {}
+        }
+    }
+    k
+}
+
+/// Estimated matches per incoming token of `p` when the variables in `bound` are bound.
+pub(crate) fn cost(p: &Pattern, bound: &[bool]) -> f64 {
+    let [id, attr, value] = p.fields().map(|f| field_known(f, bound));
+    let known = |k: Known| k != Known::Free;
+    let mut c = match (known(id), known(attr), known(value)) {
+        (true, true, true) => 0.9,
+        (true, true, false) => 4.0,
+        (true, false, true) => 4.0,
+        (true, false, false) => 10.0,
+        (false, true, true) if value == Known::Bound => 2.0,
+        (false, true, true) => 20.0,
+        (false, false, true) if value == Known::Bound => 10.0,
+        (false, false, true) => 50.0,
+        (false, true, false) => 200.0,
+        (false, false, false) => 1000.0,
+    };
+    if id == Known::Free && p.id.iter().any(|t| matches!(t, Test::Goal | Test::Impasse)) {
+        // Few identifiers are states or impasses: such a pattern is a good root.
+        c *= 0.01;
+    }
+    for f in p.fields() {
+        for t in f {
+            let filters = match t {
+                Test::OneOf(_) => true,
+                Test::Rel(_, Operand::Const(_)) => true,
+                Test::Rel(_, Operand::Var(v)) => bound[*v as usize],
+                _ => false,
+            };
+            if filters {
+                c *= 0.5;
+            }
+        }
+    }
+    c
+}
+
+/// The variables an equality test in `p` binds (or tests).
+pub(crate) fn eq_vars(p: &Pattern) -> impl Iterator<Item = Var> + '_ {
+    p.fields().into_iter().flatten().filter_map(|t| match t {
+        Test::Eq(Operand::Var(v)) => Some(*v),
+        _ => None,
+    })
+}
+
+/// Every variable `c` mentions, at any depth.
+pub(crate) fn mentioned(c: &Cond, out: &mut Vec<Var>) {
+    let pattern = |p: &Pattern, out: &mut Vec<Var>| {
+        for f in p.fields() {
+            for t in f {
+                if let Test::Eq(Operand::Var(v)) | Test::Rel(_, Operand::Var(v)) = t {
+                    out.push(*v);
+                }
+            }
+        }
+    };
+    match c {
+        Cond::Pos(p) | Cond::Neg(p) => pattern(p, out),
+        Cond::Ncc(cs) => cs.iter().for_each(|c| mentioned(c, out)),
+    }
+}
+
+/// The order (indices into `conds`) in which to build the conditions of one level (the
+/// top level or a conjunctive negation's body), given the variables bound before it.
+pub(crate) fn plan(conds: &[Cond], bound_before: &[bool]) -> Vec<usize> {
+    let mut bound = bound_before.to_vec();
+    // Variables this level's positive patterns bind.
+    let mut bindable = bound_before.to_vec();
+    for c in conds {
+        if let Cond::Pos(p) = c {
+            eq_vars(p).for_each(|v| bindable[v as usize] = true);
+        }
+    }
+    // When each variable was bound (tie-break: latest first); 0 = before this level.
+    let mut when = vec![0usize; bound.len()];
+    let mut pos: Vec<usize> = Vec::new();
+    let mut negs: Vec<(usize, Vec<Var>)> = Vec::new();
+    for (i, c) in conds.iter().enumerate() {
+        match c {
+            Cond::Pos(_) => pos.push(i),
+            _ => {
+                let mut vs = Vec::new();
+                mentioned(c, &mut vs);
+                vs.retain(|&v| bindable[v as usize]);
+                negs.push((i, vs));
+            }
+        }
+    }
+    let mut order = Vec::with_capacity(conds.len());
+    loop {
+        negs.retain(|(i, needs)| {
+            let ready = needs.iter().all(|&v| bound[v as usize]);
+            if ready {
+                order.push(*i);
+            }
+            !ready
+        });
+        if pos.is_empty() {
+            break;
+        }
+        let recency = |p: &Pattern| {
+            p.id.iter()
+                .filter_map(|t| match t {
+                    Test::Eq(Operand::Var(v)) if bound[*v as usize] => Some(when[*v as usize]),
+                    _ => None,
+                })
+                .max()
+                .unwrap_or(0)
+        };
+        let mut best = 0;
+        let mut best_key = (f64::INFINITY, 0usize);
+        for (k, &i) in pos.iter().enumerate() {
+            let Cond::Pos(p) = &conds[i] else { continue };
+            let key = (cost(p, &bound), recency(p));
+            if key.0 < best_key.0 || (key.0 == best_key.0 && key.1 > best_key.1) {
+                best = k;
+                best_key = key;
+            }
+        }
+        let i = pos.remove(best);
+        order.push(i);
+        let step = order.len();
+        if let Cond::Pos(p) = &conds[i] {
+            for v in eq_vars(p) {
+                if !bound[v as usize] {
+                    bound[v as usize] = true;
+                    when[v as usize] = step;
+                }
+            }
+        }
+    }
+    order.extend(negs.into_iter().map(|(i, _)| i));
+    order
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wm::Symbols;
+
+    fn pat(id: Vec<Test>, attr: Vec<Test>, value: Vec<Test>) -> Pattern {
+        Pattern { id, attr, value, acceptable: false }
+    }
+    fn v(x: Var) -> Vec<Test> {
+        vec![Test::Eq(Operand::Var(x))]
+    }
+
+    #[test]
+    fn bound_value_lookup_beats_multivalued_attribute() {
+        let mut syms = Symbols::new();
+        let (guest, name, name2) = (syms.str("guest"), syms.str("name"), syms.str("name2"));
+        let c = |s| vec![Test::Eq(Operand::Const(s))];
+        // (state <s> ^guest <g>) (<s> ^name2 <n>) (<g> ^name <n>)
+        let mut sid = v(0);
+        sid.push(Test::Goal);
+        let conds = vec![
+            Cond::Pos(pat(sid.clone(), c(guest), v(1))),
+            Cond::Pos(pat(sid, c(name2), v(2))),
+            Cond::Pos(pat(v(1), c(name), v(2))),
+        ];
+        let order = plan(&conds, &[false; 3]);
+        // The state first, then ^name2 (bound id) — tie with ^guest broken by rule order —
+        // then the name lookup by value before the guest check.
+        assert_eq!(order[0], 0);
+        let o2 = plan(&conds[1..], &[true, false, false]);
+        assert_eq!(o2, vec![0, 1]);
+    }
+
+    #[test]
+    fn negation_placed_when_its_variables_are_bound() {
+        let mut syms = Symbols::new();
+        let (a, b) = (syms.str("a"), syms.str("b"));
+        let c = |s| vec![Test::Eq(Operand::Const(s))];
+        let conds = vec![
+            Cond::Neg(pat(v(1), c(b), vec![])),
+            Cond::Pos(pat(v(0), c(a), v(1))),
+            Cond::Pos(pat(v(1), c(a), v(2))),
+            Cond::Neg(pat(v(5), c(b), vec![])),
+        ];
+        let order = plan(&conds, &[false; 6]);
+        // The negation mentioning only a local variable goes first; the other right after
+        // the pattern that binds <1>.
+        assert_eq!(order, vec![3, 1, 0, 2]);
+    }
+}

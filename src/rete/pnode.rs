@@ -1,0 +1,101 @@
+//! Production nodes: their memories are the match sets; tokens arriving and leaving are
+//! the match-set changes the matcher reports.
+//!
+//! At the end of each call (WME added or removed, rule added or excised) the changes it
+//! produced are put in canonical order: per rule, retractions then assertions, each by
+//! token, with an assertion and a retraction of one token in the same call cancelled.
+//! That is the order the brute-force matcher reports, whatever join order and activation
+//! order the network used.
+
+use super::alpha::PAD;
+use super::beta::Kind;
+use super::network::Rete;
+use super::{Ctx, MatchChange, RuleId, Token};
+use crate::wm::WmeId;
+use std::cmp::Ordering;
+
+impl Rete {
+    /// A token arrives at production node `node`: a new instantiation.
+    pub(crate) fn prod_left(&mut self, node: u32, t: u32, _cx: &Ctx) {
+        self.mem_insert(node, t, &[PAD; 3]);
+        self.record(node, t, true);
+    }
+
+    /// Report token `t` of production node `node` as asserted or retracted.
+    pub(crate) fn record(&mut self, node: u32, t: u32, assert: bool) {
+        let Kind::Prod { rule, .. } = self.nodes[node].kind else { return };
+        let token = Token { wmes: self.token_wmes(node, t) };
+        let rule = RuleId(rule);
+        self.changes.push(if assert {
+            MatchChange::Assert { rule, token }
+        } else {
+            MatchChange::Retract { rule, token }
+        });
+    }
+
+    /// The WMEs of production token `t`, in the rule's order of positive patterns.
+    pub(crate) fn token_wmes(&self, node: u32, t: u32) -> Box<[WmeId]> {
+        let Kind::Prod { slots, .. } = &self.nodes[node].kind else { return Box::new([]) };
+        let mut out = vec![WmeId(0); slots.len()].into_boxed_slice();
+        let (mut cur, mut depth) = (t, self.nodes[node].depth);
+        for &(d, pos) in slots.iter() {
+            cur = self.toks.up(cur, depth - (d + 1));
+            depth = d + 1;
+            out[pos as usize] = WmeId(self.toks.pool[cur].wme);
+        }
+        out
+    }
+
+    /// Put the changes of the call that is ending in canonical order.
+    pub(crate) fn finish_call(&mut self) {
+        let seg = &mut self.changes[self.mark..];
+        if self.canonical && seg.len() > 1 {
+            seg.sort_unstable_by(|a, b| by_token(a, b).then(kind(a).cmp(&kind(b))));
+            let mut out: Vec<MatchChange> = Vec::with_capacity(seg.len());
+            let mut i = 0;
+            while i < seg.len() {
+                let mut j = i;
+                let mut net = 0i32;
+                while j < seg.len() && by_token(&seg[i], &seg[j]) == Ordering::Equal {
+                    net += if kind(&seg[j]) == 1 { 1 } else { -1 };
+                    j += 1;
+                }
+                if net != 0 {
+                    out.push(seg[if net > 0 { j - 1 } else { i }].clone());
+                }
+                i = j;
+            }
+            out.sort_by(|a, b| {
+                let (ra, rb) = (rule_of(a), rule_of(b));
+                ra.cmp(&rb).then(kind(a).cmp(&kind(b))).then(token_of(a).cmp(token_of(b)))
+            });
+            self.changes.truncate(self.mark);
+            self.changes.extend(out);
+        }
+        self.mark = self.changes.len();
+    }
+}
+
+fn rule_of(c: &MatchChange) -> RuleId {
+    match c {
+        MatchChange::Assert { rule, .. } | MatchChange::Retract { rule, .. } => *rule,
+    }
+}
+
+fn token_of(c: &MatchChange) -> &Token {
+    match c {
+        MatchChange::Assert { token, .. } | MatchChange::Retract { token, .. } => token,
+    }
+}
+
+/// 0 for retractions, 1 for assertions (retractions come first).
+fn kind(c: &MatchChange) -> u8 {
+    match c {
+        MatchChange::Retract { .. } => 0,
+        MatchChange::Assert { .. } => 1,
+    }
+}
+
+fn by_token(a: &MatchChange, b: &MatchChange) -> Ordering {
+    rule_of(a).cmp(&rule_of(b)).then_with(|| token_of(a).cmp(token_of(b)))
+}

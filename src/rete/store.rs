@@ -1,0 +1,245 @@
+//! Flat storage for the network: index-addressed pools with free lists, and a fast hasher
+//! for the hash tables that index memories by join-key values.
+//!
+//! Everything in the RETE lives in one of these pools and is named by a `u32`; links
+//! between records are indices, never references, so the network has no `Rc<RefCell>`
+//! webs and its memory stays flat when tokens and WMEs come and go.
+
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// The "no record" index.
+pub(crate) const NONE: u32 = u32::MAX;
+
+/// A pool of plain records with a free list. Freed slots keep stale data until reused;
+/// callers only follow indices they hold.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Pool<T: Copy> {
+    items: Vec<T>,
+    free: Vec<u32>,
+}
+
+impl<T: Copy> Pool<T> {
+    /// Store `x` and return its index.
+    #[inline]
+    pub(crate) fn alloc(&mut self, x: T) -> u32 {
+        match self.free.pop() {
+            Some(i) => {
+                self.items[i as usize] = x;
+                i
+            }
+            None => {
+                self.items.push(x);
+                self.items.len() as u32 - 1
+            }
+        }
+    }
+
+    /// Give slot `i` back.
+    #[inline]
+    pub(crate) fn free(&mut self, i: u32) {
+        self.free.push(i);
+    }
+
+    /// Number of live records.
+    pub(crate) fn live(&self) -> usize {
+        self.items.len() - self.free.len()
+    }
+
+    /// Number of slots (live and free).
+    pub(crate) fn capacity(&self) -> usize {
+        self.items.len()
+    }
+}
+
+impl<T: Copy> std::ops::Index<u32> for Pool<T> {
+    type Output = T;
+    #[inline]
+    fn index(&self, i: u32) -> &T {
+        &self.items[i as usize]
+    }
+}
+
+impl<T: Copy> std::ops::IndexMut<u32> for Pool<T> {
+    #[inline]
+    fn index_mut(&mut self, i: u32) -> &mut T {
+        &mut self.items[i as usize]
+    }
+}
+
+/// A pool of records that own heap data (nodes, alpha memories): freed slots are `None`.
+#[derive(Clone, Debug)]
+pub(crate) struct Slots<T> {
+    items: Vec<Option<T>>,
+    free: Vec<u32>,
+}
+
+impl<T> Default for Slots<T> {
+    fn default() -> Self {
+        Slots { items: Vec::new(), free: Vec::new() }
+    }
+}
+
+impl<T> Slots<T> {
+    /// Store `x` and return its index.
+    pub(crate) fn alloc(&mut self, x: T) -> u32 {
+        match self.free.pop() {
+            Some(i) => {
+                self.items[i as usize] = Some(x);
+                i
+            }
+            None => {
+                self.items.push(Some(x));
+                self.items.len() as u32 - 1
+            }
+        }
+    }
+
+    /// Drop the record at `i` and give its slot back.
+    pub(crate) fn free(&mut self, i: u32) -> Option<T> {
+        let x = self.items[i as usize].take();
+        if x.is_some() {
+            self.free.push(i);
+        }
+        x
+    }
+
+    /// The record at `i`, if live.
+    pub(crate) fn get(&self, i: u32) -> Option<&T> {
+        self.items.get(i as usize).and_then(|x| x.as_ref())
+    }
+
+    /// Live records with their indices, in index order.
+    pub(crate) fn iter(&self) -> impl Iterator<Item = (u32, &T)> {
+        self.items.iter().enumerate().filter_map(|(i, x)| x.as_ref().map(|x| (i as u32, x)))
+    }
+
+    /// Number of live records.
+    pub(crate) fn live(&self) -> usize {
+        self.items.len() - self.free.len()
+    }
+}
+
+impl<T> std::ops::Index<u32> for Slots<T> {
+    type Output = T;
+    #[inline]
+    fn index(&self, i: u32) -> &T {
+        self.items[i as usize].as_ref().expect("live slot")
+    }
+}
+
+impl<T> std::ops::IndexMut<u32> for Slots<T> {
+    #[inline]
+    fn index_mut(&mut self, i: u32) -> &mut T {
+        self.items[i as usize].as_mut().expect("live slot")
+    }
+}
+
+/// A multiply-rotate hasher (the scheme rustc uses): keys here are small integers and
+/// symbols, for which SipHash's protection against adversarial input is not needed and
+/// costs most of a join's time.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct FxHasher {
+    hash: u64,
+}
+
+const SEED: u64 = 0xf135_7aea_2e62_a9c5;
+
+impl FxHasher {
+    #[inline]
+    fn add(&mut self, x: u64) {
+        self.hash = (self.hash ^ x).wrapping_mul(SEED);
+    }
+}
+
+impl Hasher for FxHasher {
+    #[inline]
+    fn write(&mut self, bytes: &[u8]) {
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            self.add(u64::from_le_bytes(c.try_into().expect("8 bytes")));
+        }
+        let mut rest = 0u64;
+        for (i, b) in chunks.remainder().iter().enumerate() {
+            rest |= (*b as u64) << (8 * i);
+        }
+        self.add(rest);
+    }
+    #[inline]
+    fn write_u8(&mut self, i: u8) {
+        self.add(i as u64);
+    }
+    #[inline]
+    fn write_u16(&mut self, i: u16) {
+        self.add(i as u64);
+    }
+    #[inline]
+    fn write_u32(&mut self, i: u32) {
+        self.add(i as u64);
+    }
+    #[inline]
+    fn write_u64(&mut self, i: u64) {
+        self.add(i);
+    }
+    #[inline]
+    fn write_usize(&mut self, i: usize) {
+        self.add(i as u64);
+    }
+    #[inline]
+    fn write_isize(&mut self, i: isize) {
+        self.add(i as u64);
+    }
+    #[inline]
+    fn write_i64(&mut self, i: i64) {
+        self.add(i as u64);
+    }
+    #[inline]
+    fn finish(&self) -> u64 {
+        // The multiply leaves the best bits at the top; the table indexes by the low ones.
+        self.hash.rotate_left(26)
+    }
+}
+
+/// A hash map with [`FxHasher`].
+pub(crate) type FxMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pool_reuses_freed_slots() {
+        let mut p: Pool<u64> = Pool::default();
+        let a = p.alloc(1);
+        let b = p.alloc(2);
+        p.free(a);
+        assert_eq!(p.live(), 1);
+        let c = p.alloc(3);
+        assert_eq!(c, a);
+        assert_eq!((p[b], p[c]), (2, 3));
+        assert_eq!(p.capacity(), 2);
+    }
+
+    #[test]
+    fn slots_drop_and_reuse() {
+        let mut s: Slots<String> = Slots::default();
+        let a = s.alloc("a".into());
+        let _b = s.alloc("b".into());
+        assert_eq!(s.free(a).as_deref(), Some("a"));
+        assert!(s.get(a).is_none());
+        assert_eq!(s.free(a), None);
+        assert_eq!(s.alloc("c".into()), a);
+        assert_eq!(s.iter().map(|(_, x)| x.as_str()).collect::<Vec<_>>(), ["c", "b"]);
+    }
+
+    #[test]
+    fn fx_map_works_with_symbol_keys() {
+        use crate::wm::Symbol;
+        let mut m: FxMap<(u32, [Symbol; 3]), u32> = FxMap::default();
+        for i in 0..1000 {
+            m.insert((i % 7, [Symbol::Int(i as i64), Symbol::Str(i), Symbol::Id(3)]), i);
+        }
+        assert_eq!(m.len(), 1000);
+        assert_eq!(m[&(5, [Symbol::Int(12), Symbol::Str(12), Symbol::Id(3)])], 12);
+    }
+}
