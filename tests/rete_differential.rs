@@ -29,7 +29,10 @@ struct Universe {
 
 fn universe() -> Universe {
     let mut syms = Symbols::new();
-    let ids: Vec<Symbol> = ['s', 's', 'i', 'o', 'o', 'x'].iter().map(|&c| syms.new_id(c)).collect();
+    let ids: Vec<Symbol> = ['s', 's', 'i', 'o', 'o', 'x']
+        .iter()
+        .map(|&c| syms.new_id(c))
+        .collect();
     syms.mark(ids[0], true, false);
     syms.mark(ids[1], true, false);
     syms.mark(ids[2], false, true);
@@ -39,7 +42,12 @@ fn universe() -> Universe {
     let attrs = vec![a, b, c];
     let mut values = vec![ids[0], ids[3], ids[4], ids[2], a, b];
     values.extend([Symbol::Int(1), Symbol::Int(2), Symbol::float(2.0)]);
-    Universe { syms, ids, attrs, values }
+    Universe {
+        syms,
+        ids,
+        attrs,
+        values,
+    }
 }
 
 /// The constants a test on field `field` draws from (0 id, 1 attr, 2 value): what WMEs
@@ -47,7 +55,13 @@ fn universe() -> Universe {
 fn constant(u: &Universe, field: usize, k: usize) -> Symbol {
     match field {
         0 => u.ids[k % u.ids.len()],
-        1 => if k % 8 == 7 { u.ids[3] } else { u.attrs[k % 3] },
+        1 => {
+            if k % 8 == 7 {
+                u.ids[3]
+            } else {
+                u.attrs[k % 3]
+            }
+        }
         _ => u.values[k % u.values.len()],
     }
 }
@@ -83,15 +97,23 @@ fn test_strategy(kinds: u8) -> impl Strategy<Value = T> {
     // variables 0-2 and attribute fields 3-4 (values hold both kinds), so that random
     // rules are often satisfiable; any variable may still appear anywhere.
     let var = match kinds {
-        0 => prop_oneof![6 => 0..3u16, 1 => 0..NVARS].prop_map(T::Var).boxed(),
-        1 => prop_oneof![6 => 3..NVARS, 1 => 0..NVARS].prop_map(T::Var).boxed(),
+        0 => prop_oneof![6 => 0..3u16, 1 => 0..NVARS]
+            .prop_map(T::Var)
+            .boxed(),
+        1 => prop_oneof![6 => 3..NVARS, 1 => 0..NVARS]
+            .prop_map(T::Var)
+            .boxed(),
         _ => (0..NVARS).prop_map(T::Var).boxed(),
     };
     let konst = (0usize..12).prop_map(T::Const);
-    let rel = (0u8..6, any::<bool>(), 0..NVARS, 0usize..12).prop_map(|(r, v, x, k)| T::Rel(r, v, x, k));
+    let rel =
+        (0u8..6, any::<bool>(), 0..NVARS, 0usize..12).prop_map(|(r, v, x, k)| T::Rel(r, v, x, k));
     let oneof = prop::collection::vec(0usize..12, 1..4).prop_map(T::OneOf);
     match kinds {
-        0 => prop_oneof![12 => var, 1 => konst, 3 => Just(T::Goal), 1 => Just(T::Impasse), 1 => rel].boxed(),
+        0 => {
+            prop_oneof![12 => var, 1 => konst, 3 => Just(T::Goal), 1 => Just(T::Impasse), 1 => rel]
+                .boxed()
+        }
         1 => prop_oneof![2 => var, 10 => konst, 1 => oneof, 1 => rel].boxed(),
         _ => prop_oneof![8 => var, 3 => konst, 2 => rel, 1 => oneof].boxed(),
     }
@@ -106,8 +128,18 @@ fn field_strategy(kind: u8) -> impl Strategy<Value = Vec<T>> {
 }
 
 fn pattern_strategy() -> impl Strategy<Value = P> {
-    (field_strategy(0), field_strategy(1), field_strategy(2), prop::bool::weighted(0.1))
-        .prop_map(|(id, attr, value, acceptable)| P { id, attr, value, acceptable })
+    (
+        field_strategy(0),
+        field_strategy(1),
+        field_strategy(2),
+        prop::bool::weighted(0.1),
+    )
+        .prop_map(|(id, attr, value, acceptable)| P {
+            id,
+            attr,
+            value,
+            acceptable,
+        })
 }
 
 fn cond_strategy() -> impl Strategy<Value = C> {
@@ -122,10 +154,14 @@ fn cond_strategy() -> impl Strategy<Value = C> {
 }
 
 fn rule_strategy() -> impl Strategy<Value = Vec<C>> {
-    (pattern_strategy(), prop::collection::vec(cond_strategy(), 0..7)).prop_map(|(first, mut rest)| {
-        rest.insert(0, C::Pos(first));
-        rest
-    })
+    (
+        pattern_strategy(),
+        prop::collection::vec(cond_strategy(), 0..7),
+    )
+        .prop_map(|(first, mut rest)| {
+            rest.insert(0, C::Pos(first));
+            rest
+        })
 }
 
 /// One step of a run.
@@ -142,7 +178,8 @@ enum Op {
 }
 
 fn add_strategy() -> impl Strategy<Value = Op> {
-    (0usize..6, 0usize..25, 0usize..9, prop::bool::weighted(0.1)).prop_map(|(i, a, v, acc)| Op::Add(i, a, v, acc))
+    (0usize..6, 0usize..25, 0usize..9, prop::bool::weighted(0.1))
+        .prop_map(|(i, a, v, acc)| Op::Add(i, a, v, acc))
 }
 
 fn op_strategy() -> impl Strategy<Value = Op> {
@@ -174,7 +211,12 @@ fn make_rule(u: &Universe, name: &str, cs: &[C]) -> Rule {
     }
     fn pattern(u: &Universe, p: &P) -> Pattern {
         let f = |k: usize, ts: &Vec<T>| ts.iter().map(|t| test(u, k, t)).collect();
-        Pattern { id: f(0, &p.id), attr: f(1, &p.attr), value: f(2, &p.value), acceptable: p.acceptable }
+        Pattern {
+            id: f(0, &p.id),
+            attr: f(1, &p.attr),
+            value: f(2, &p.value),
+            acceptable: p.acceptable,
+        }
     }
     fn conds(u: &Universe, cs: &[C]) -> Vec<Cond> {
         cs.iter()
@@ -231,7 +273,11 @@ fn fix_scopes(conds: &mut [Cond], scope: &[bool], u: &Universe) {
             Cond::Pos(p) => fix_pattern(p, scope, u),
             Cond::Neg(p) => {
                 let mut inner = scope.to_vec();
-                eq_bound(std::slice::from_ref(&Cond::Neg(p.clone())), &mut inner, true);
+                eq_bound(
+                    std::slice::from_ref(&Cond::Neg(p.clone())),
+                    &mut inner,
+                    true,
+                );
                 fix_pattern(p, &inner, u);
             }
             Cond::Ncc(cs) => {
@@ -313,7 +359,11 @@ impl Harness {
 
     /// Attribute by index: one of the three strings, rarely an identifier.
     fn attr(&self, a: usize) -> Symbol {
-        if a == 24 { self.u.ids[3] } else { self.u.attrs[a % 3] }
+        if a == 24 {
+            self.u.ids[3]
+        } else {
+            self.u.attrs[a % 3]
+        }
     }
 
     fn compare(&mut self) -> Result<(), TestCaseError> {
@@ -339,15 +389,27 @@ impl Harness {
             x.sort();
             y.sort();
             prop_assert_eq!(&x, &y, "match sets differ for {:?}", r);
-            let implied: Vec<Token> = self.implied.get(&r).map(|s| s.iter().cloned().collect()).unwrap_or_default();
-            prop_assert_eq!(&x, &implied, "changes do not account for the match set of {:?}", r);
+            let implied: Vec<Token> = self
+                .implied
+                .get(&r)
+                .map(|s| s.iter().cloned().collect())
+                .unwrap_or_default();
+            prop_assert_eq!(
+                &x,
+                &implied,
+                "changes do not account for the match set of {:?}",
+                r
+            );
         }
         Ok(())
     }
 }
 
 fn cases() -> u32 {
-    std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(10_000)
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(10_000)
 }
 
 proptest! {

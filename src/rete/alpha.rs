@@ -87,7 +87,9 @@ pub(crate) struct AmemSpec {
 
 impl AmemSpec {
     fn mask(&self) -> u8 {
-        (0..3).filter(|&i| self.consts[i].is_some()).fold(0, |m, i| m | (1 << i))
+        (0..3)
+            .filter(|&i| self.consts[i].is_some())
+            .fold(0, |m, i| m | (1 << i))
     }
 
     fn dispatch_key(&self) -> (u8, bool, Key) {
@@ -223,14 +225,16 @@ impl AlphaNet {
         if self.wme_entries.len() <= w.0 as usize {
             self.wme_entries.resize(w.0 as usize + 1, NONE);
         }
-        for i in start..out.len() {
-            self.insert(out[i], w, wme);
+        for &a in &out[start..] {
+            self.insert(a, w, wme);
         }
     }
 
     /// Take `w` out of every memory; push the memories it was in on `out`.
     pub(crate) fn remove_wme(&mut self, w: WmeId, wme: &Wme, out: &mut Vec<u32>) {
-        let Some(head) = self.wme_entries.get_mut(w.0 as usize) else { return };
+        let Some(head) = self.wme_entries.get_mut(w.0 as usize) else {
+            return;
+        };
         let mut e = std::mem::replace(head, NONE);
         while e != NONE {
             let next = self.entries[e].next_of_wme;
@@ -288,7 +292,13 @@ impl AlphaNet {
 
     /// Unlink entry `e` from its bucket (not from its WME's list) and free it.
     fn unlink_entry(&mut self, e: u32, wme: &Wme) {
-        let Entry { next, prev, bucket, index, .. } = self.entries[e];
+        let Entry {
+            next,
+            prev,
+            bucket,
+            index,
+            ..
+        } = self.entries[e];
         if prev != NONE {
             self.entries[prev].next = next;
         } else {
@@ -310,7 +320,11 @@ impl AlphaNet {
     #[inline]
     pub(crate) fn bucket(&self, index: u32, key: &Key) -> Option<u32> {
         let ix = &self.indexes[index];
-        if ix.mask == 0 { Some(ix.all) } else { self.map.get(&(index, *key)).copied() }
+        if ix.mask == 0 {
+            Some(ix.all)
+        } else {
+            self.map.get(&(index, *key)).copied()
+        }
     }
 
     /// The memory for `spec`, made (and filled from `live`) if new; counts one more user.
@@ -332,10 +346,18 @@ impl AlphaNet {
             refs: 1,
         });
         let all = self.buckets.alloc(ABucket { head: NONE, len: 0 });
-        let ix = self.indexes.alloc(AIndex { amem: a, mask: 0, users: 1, all });
+        let ix = self.indexes.alloc(AIndex {
+            amem: a,
+            mask: 0,
+            users: 1,
+            all,
+        });
         self.amems[a].indexes.push(ix);
         let (m, _, _) = spec.dispatch_key();
-        self.dispatch.entry(spec.dispatch_key()).or_default().push(a);
+        self.dispatch
+            .entry(spec.dispatch_key())
+            .or_default()
+            .push(a);
         self.mask_users[m as usize] += 1;
         self.refresh_masks();
         self.by_spec.insert(spec, a);
@@ -351,7 +373,9 @@ impl AlphaNet {
     }
 
     fn refresh_masks(&mut self) {
-        self.used_masks = (0..8u8).filter(|&m| self.mask_users[m as usize] > 0).collect();
+        self.used_masks = (0..8u8)
+            .filter(|&m| self.mask_users[m as usize] > 0)
+            .collect();
     }
 
     /// The index of memory `a` on `mask`, made (and filled) if new; counts one more user.
@@ -362,7 +386,12 @@ impl AlphaNet {
                 return ix;
             }
         }
-        let ix = self.indexes.alloc(AIndex { amem: a, mask, users: 1, all: NONE });
+        let ix = self.indexes.alloc(AIndex {
+            amem: a,
+            mask,
+            users: 1,
+            all: NONE,
+        });
         self.amems[a].indexes.push(ix);
         let mut e = self.buckets[self.indexes[self.amems[a].indexes[0]].all].head;
         while e != NONE {

@@ -209,7 +209,12 @@ impl Rete {
             return b;
         }
         let first = self.nodes[node].first_bucket;
-        let b = self.buckets.alloc(super::beta::BBucket { head: NONE, len: 0, next: first, prev: NONE });
+        let b = self.buckets.alloc(super::beta::BBucket {
+            head: NONE,
+            len: 0,
+            next: first,
+            prev: NONE,
+        });
         if first != NONE {
             self.buckets[first].prev = b;
         }

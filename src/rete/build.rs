@@ -78,17 +78,30 @@ impl Rete {
         };
         let (last, depth) = self.build_level(&mut b, &rule.conds, &[], (NONE, 0), None, cx);
         let mut slots = std::mem::take(&mut b.slots);
-        slots.sort_by(|a, b| b.0.cmp(&a.0));
-        let kind = Kind::Prod { rule: id.0, slots: slots.into_boxed_slice() };
+        slots.sort_by_key(|s| std::cmp::Reverse(s.0));
+        let kind = Kind::Prod {
+            rule: id.0,
+            slots: slots.into_boxed_slice(),
+        };
         let p = self.new_node(&mut b, kind, last, depth, true);
-        b.steps.push(Step { node: p, nest: 0, path: vec![], hash: vec![] });
+        b.steps.push(Step {
+            node: p,
+            nest: 0,
+            path: vec![],
+            hash: vec![],
+        });
         let first = b.first_new;
         match self.nodes[first].parent {
             NONE => self.activate(first, NONE, NONE, cx),
             parent => self.feed(parent, first, cx),
         }
         let (nodes, steps) = (b.nodes, b.steps);
-        self.prods.push(Some(Prod { rule, pnode: p, nodes, steps }));
+        self.prods.push(Some(Prod {
+            rule,
+            pnode: p,
+            nodes,
+            steps,
+        }));
         id
     }
 
@@ -117,17 +130,41 @@ impl Rete {
                     let mut later = vec![false; b.var_loc.len()];
                     for &j in &order[k + 1..] {
                         if let Cond::Pos(q) = &conds[j] {
-                            eq_vars(q).for_each(|v| later[v as usize] = b.var_loc[v as usize].is_none());
+                            eq_vars(q)
+                                .for_each(|v| later[v as usize] = b.var_loc[v as usize].is_none());
                         }
                     }
-                    let n = self.pattern_node(b, p, (parent, depth), false, &later, &mut deferred, entry, here, cx);
+                    let n = self.pattern_node(
+                        b,
+                        p,
+                        (parent, depth),
+                        false,
+                        &later,
+                        &mut deferred,
+                        entry,
+                        here,
+                        cx,
+                    );
                     if ncc.is_none() {
-                        let ordinal = conds[..i].iter().filter(|c| matches!(c, Cond::Pos(_))).count();
+                        let ordinal = conds[..i]
+                            .iter()
+                            .filter(|c| matches!(c, Cond::Pos(_)))
+                            .count();
                         b.slots.push((depth, ordinal as u16));
                     }
                     n
                 }
-                Cond::Neg(p) => self.pattern_node(b, p, (parent, depth), true, &[], &mut deferred, entry, here, cx),
+                Cond::Neg(p) => self.pattern_node(
+                    b,
+                    p,
+                    (parent, depth),
+                    true,
+                    &[],
+                    &mut deferred,
+                    entry,
+                    here,
+                    cx,
+                ),
                 Cond::Ncc(cs) => self.ncc_node(b, cs, here, (parent, depth), entry, cx),
             };
             if entry
@@ -153,14 +190,27 @@ impl Rete {
         cx: &Ctx,
     ) -> u32 {
         let (parent, depth) = at;
-        let kind = Kind::Ncc { entry: NONE, partner: NONE };
+        let kind = Kind::Ncc {
+            entry: NONE,
+            partner: NONE,
+        };
         let ncc = self.new_node(b, kind, parent, depth, !entry);
         let nest = path.len() as u8 - 1;
-        b.steps.push(Step { node: ncc, nest, path: path.clone(), hash: vec![] });
+        b.steps.push(Step {
+            node: ncc,
+            nest,
+            path: path.clone(),
+            hash: vec![],
+        });
         let saved = b.var_loc.clone();
         let (last, d) = self.build_level(b, cs, &path, (ncc, depth + 1), Some(ncc), cx);
         let partner = self.new_node(b, Kind::Partner { ncc }, last, d, last != ncc);
-        b.steps.push(Step { node: partner, nest: nest + 1, path: vec![], hash: vec![] });
+        b.steps.push(Step {
+            node: partner,
+            nest: nest + 1,
+            path: vec![],
+            hash: vec![],
+        });
         b.var_loc = saved;
         if let Kind::Ncc { entry, partner: p } = &mut self.nodes[ncc].kind {
             if last == ncc {
@@ -187,12 +237,24 @@ impl Rete {
     ) -> u32 {
         let (parent, depth) = at;
         let c = compile_pattern(b, p, depth, negated, later, deferred);
-        let amem = self.alpha.acquire(c.spec, Rete::live_wmes(&self.known, cx), cx.syms);
+        let amem = self
+            .alpha
+            .acquire(c.spec, Rete::live_wmes(&self.known, cx), cx.syms);
         let index = self.alpha.acquire_index(amem, c.mask, cx.wm);
-        let spec = JoinSpec { amem, index, mask: c.mask, locs: c.locs, tests: c.tests.into_boxed_slice() };
+        let spec = JoinSpec {
+            amem,
+            index,
+            mask: c.mask,
+            locs: c.locs,
+            tests: c.tests.into_boxed_slice(),
+        };
         let nest = path.len() as u8 - 1;
         let shareable = nest == 0;
-        let key = ShareKey { parent, neg: negated, spec: spec.clone() };
+        let key = ShareKey {
+            parent,
+            neg: negated,
+            spec: spec.clone(),
+        };
         if shareable
             && b.first_new == NONE
             && let Some(&n) = self.share.get(&key)
@@ -201,25 +263,51 @@ impl Rete {
             self.alpha.release(amem, cx.wm);
             self.nodes[n].refs += 1;
             b.nodes.push(n);
-            b.steps.push(Step { node: n, nest, path, hash: c.hash });
+            b.steps.push(Step {
+                node: n,
+                nest,
+                path,
+                hash: c.hash,
+            });
             return n;
         }
-        let kind = if negated { Kind::Neg(spec) } else { Kind::Join(spec) };
+        let kind = if negated {
+            Kind::Neg(spec)
+        } else {
+            Kind::Join(spec)
+        };
         let n = self.new_node(b, kind, parent, depth, !entry);
         if shareable {
             self.share.insert(key, n);
         }
-        b.steps.push(Step { node: n, nest, path, hash: c.hash });
+        b.steps.push(Step {
+            node: n,
+            nest,
+            path,
+            hash: c.hash,
+        });
         n
     }
 
     /// A new node below `parent` (a child of it unless it is a subnetwork's entry).
-    fn new_node(&mut self, b: &mut Builder, kind: Kind, parent: u32, depth: u16, child: bool) -> u32 {
+    fn new_node(
+        &mut self,
+        b: &mut Builder,
+        kind: Kind,
+        parent: u32,
+        depth: u16,
+        child: bool,
+    ) -> u32 {
         let hashed = matches!(&kind, Kind::Join(s) | Kind::Neg(s) if s.mask != 0);
         let single = if hashed {
             NONE
         } else {
-            self.buckets.alloc(super::beta::BBucket { head: NONE, len: 0, next: NONE, prev: NONE })
+            self.buckets.alloc(super::beta::BBucket {
+                head: NONE,
+                len: 0,
+                next: NONE,
+                prev: NONE,
+            })
         };
         let n = self.nodes.alloc(Node {
             kind,
@@ -252,7 +340,11 @@ impl Rete {
             Kind::Neg(s) => (true, s.clone()),
             _ => return None,
         };
-        Some(ShareKey { parent: n.parent, neg, spec })
+        Some(ShareKey {
+            parent: n.parent,
+            neg,
+            spec,
+        })
     }
 }
 
@@ -280,7 +372,11 @@ fn compile_pattern(
     }
     let here_field = |v: Var| here.iter().find(|(x, _)| *x == v).map(|(_, f)| *f);
     let mut c = Compiled {
-        spec: AmemSpec { acceptable: p.acceptable, consts: [None; 3], tests: Vec::new() },
+        spec: AmemSpec {
+            acceptable: p.acceptable,
+            consts: [None; 3],
+            tests: Vec::new(),
+        },
         mask: 0,
         locs: [ORIGIN; 3],
         tests: Vec::new(),
@@ -302,30 +398,53 @@ fn compile_pattern(
                         c.locs[f] = loc;
                         c.hash.push((field, *v));
                     }
-                    Some(loc) if c.locs[f] != loc => {
-                        c.tests.push(BetaTest { field, rel: None, loc, wme_is_val: true })
-                    }
+                    Some(loc) if c.locs[f] != loc => c.tests.push(BetaTest {
+                        field,
+                        rel: None,
+                        loc,
+                        wme_is_val: true,
+                    }),
                     Some(_) => {}
                     None => {
                         let g = here_field(*v).expect("bound here");
                         if g != field {
-                            c.spec.tests.push(AlphaTest::Intra { val: field, rel: None, other: g });
+                            c.spec.tests.push(AlphaTest::Intra {
+                                val: field,
+                                rel: None,
+                                other: g,
+                            });
                         }
                     }
                 },
                 Test::Rel(r, Operand::Const(k)) => c.spec.tests.push(konst(ConstTest::Rel(*r, *k))),
                 Test::Rel(r, Operand::Var(v)) => {
                     if let Some(loc) = b.var_loc[*v as usize] {
-                        c.tests.push(BetaTest { field, rel: Some(*r), loc, wme_is_val: true });
+                        c.tests.push(BetaTest {
+                            field,
+                            rel: Some(*r),
+                            loc,
+                            wme_is_val: true,
+                        });
                     } else if let Some(g) = here_field(*v) {
-                        c.spec.tests.push(AlphaTest::Intra { val: field, rel: Some(*r), other: g });
+                        c.spec.tests.push(AlphaTest::Intra {
+                            val: field,
+                            rel: Some(*r),
+                            other: g,
+                        });
                     } else if !negated && later.get(*v as usize).copied().unwrap_or(false) {
-                        deferred.push(Deferred { var: *v, rel: *r, val: Loc { depth, field } });
+                        deferred.push(Deferred {
+                            var: *v,
+                            rel: *r,
+                            val: Loc { depth, field },
+                        });
                     } else {
                         c.spec.tests.push(konst(ConstTest::Never));
                     }
                 }
-                Test::OneOf(cs) => c.spec.tests.push(konst(ConstTest::OneOf(cs.clone().into()))),
+                Test::OneOf(cs) => c
+                    .spec
+                    .tests
+                    .push(konst(ConstTest::OneOf(cs.clone().into()))),
                 Test::Goal => c.spec.tests.push(konst(ConstTest::Goal)),
                 Test::Impasse => c.spec.tests.push(konst(ConstTest::Impasse)),
             }
@@ -342,7 +461,12 @@ fn compile_pattern(
     if !negated {
         deferred.retain(|d| match here_field(d.var) {
             Some(g) => {
-                c.tests.push(BetaTest { field: g, rel: Some(d.rel), loc: d.val, wme_is_val: false });
+                c.tests.push(BetaTest {
+                    field: g,
+                    rel: Some(d.rel),
+                    loc: d.val,
+                    wme_is_val: false,
+                });
                 false
             }
             None => true,

@@ -1,10 +1,10 @@
 //! A readable account of how a production sits in the network: the join order the
 //! planner chose, the kind of each node, what it hashes on, and what it shares.
 
+use super::RuleId;
 use super::beta::Kind;
 use super::cond::{Cond, Operand, Pattern, Rel, Rule, Test};
 use super::network::Rete;
-use super::RuleId;
 use crate::wm::{Symbol, Symbols};
 use std::fmt::Write;
 
@@ -19,7 +19,12 @@ impl Rete {
             return format!("no production with id {}\n", rule.0);
         };
         let mut out = String::new();
-        let _ = writeln!(out, "sp {{{}}}: {} conditions, join order:", p.rule.name, p.rule.conds.len());
+        let _ = writeln!(
+            out,
+            "sp {{{}}}: {} conditions, join order:",
+            p.rule.name,
+            p.rule.conds.len()
+        );
         for step in &p.steps {
             let n = &self.nodes[step.node];
             let (kind, text) = match &n.kind {
@@ -35,7 +40,9 @@ impl Rete {
                 let keys: Vec<String> = step
                     .hash
                     .iter()
-                    .map(|&(f, v)| format!("{}={}", FIELDS[f as usize], p.rule.var_names[v as usize]))
+                    .map(|&(f, v)| {
+                        format!("{}={}", FIELDS[f as usize], p.rule.var_names[v as usize])
+                    })
                     .collect();
                 let _ = write!(line, "  hash {}", keys.join(" "));
             }
@@ -78,11 +85,18 @@ pub(crate) fn pattern_text(p: &Pattern, rule: &Rule, syms: &Symbols) -> String {
     } else if p.id.iter().any(|t| matches!(t, Test::Impasse)) {
         s.push_str("impasse ");
     }
-    let id: Vec<&Test> = p.id.iter().filter(|t| !matches!(t, Test::Goal | Test::Impasse)).collect();
+    let id: Vec<&Test> =
+        p.id.iter()
+            .filter(|t| !matches!(t, Test::Goal | Test::Impasse))
+            .collect();
     s.push_str(&field_text(&id, rule, syms));
     if !p.attr.is_empty() || !p.value.is_empty() {
         let attr: Vec<&Test> = p.attr.iter().collect();
-        let attr = if attr.is_empty() { "*".to_string() } else { field_text(&attr, rule, syms) };
+        let attr = if attr.is_empty() {
+            "*".to_string()
+        } else {
+            field_text(&attr, rule, syms)
+        };
         let _ = write!(s, " ^{attr}");
         if !p.value.is_empty() {
             let value: Vec<&Test> = p.value.iter().collect();
@@ -107,7 +121,11 @@ fn field_text(tests: &[&Test], rule: &Rule, syms: &Symbols) -> String {
 
 fn test_text(t: &Test, rule: &Rule, syms: &Symbols) -> String {
     let operand = |o: &Operand| match o {
-        Operand::Var(v) => rule.var_names.get(*v as usize).cloned().unwrap_or_else(|| format!("<#{v}>")),
+        Operand::Var(v) => rule
+            .var_names
+            .get(*v as usize)
+            .cloned()
+            .unwrap_or_else(|| format!("<#{v}>")),
         Operand::Const(c) => sym(*c, syms),
     };
     match t {

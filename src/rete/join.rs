@@ -4,11 +4,11 @@
 //! side visits only the partners whose key values are equal; the remaining tests
 //! (relations between variables, second equalities on one field) are checked per pair.
 
+use super::Ctx;
 use super::alpha::{Key, fields, masked};
 use super::beta::Kind;
 use super::network::Rete;
 use super::store::NONE;
-use super::Ctx;
 use crate::wm::{Symbol, WmeId};
 
 impl Rete {
@@ -18,7 +18,9 @@ impl Rete {
     pub(crate) fn join_tests(&self, node: u32, t: u32, f: &[Symbol; 3], cx: &Ctx) -> bool {
         let n = &self.nodes[node];
         let Some(s) = n.spec() else { return true };
-        s.tests.iter().all(|bt| bt.holds(f, self.loc_value(t, n.depth, bt.loc, cx.wm), cx.syms))
+        s.tests
+            .iter()
+            .all(|bt| bt.holds(f, self.loc_value(t, n.depth, bt.loc, cx.wm), cx.syms))
     }
 
     /// The alpha-side bucket of join or negative `node` for key `key`.
@@ -45,7 +47,9 @@ impl Rete {
     pub(crate) fn join_left(&mut self, node: u32, t: u32, cx: &Ctx) {
         let key = self.left_key(node, t, cx.wm);
         self.mem_insert(node, t, &key);
-        let Some(b) = self.right_bucket(node, &key) else { return };
+        let Some(b) = self.right_bucket(node, &key) else {
+            return;
+        };
         let mut e = self.alpha.buckets[b].head;
         while e != NONE {
             let next = self.alpha.entries[e].next;
@@ -60,7 +64,9 @@ impl Rete {
     /// WME `w` (fields `f`) arrives at join `node`: join it with the matching tokens that
     /// were there before this call.
     pub(crate) fn join_right(&mut self, node: u32, w: u32, f: &[Symbol; 3], cx: &Ctx) {
-        let Some(b) = self.left_bucket(node, f) else { return };
+        let Some(b) = self.left_bucket(node, f) else {
+            return;
+        };
         let mut t = self.buckets[b].head;
         while t != NONE {
             let next = self.toks.pool[t].mem_next;
@@ -79,7 +85,9 @@ impl Rete {
         for t in self.memory(parent) {
             if is_join {
                 let key = self.left_key(parent, t, cx.wm);
-                let Some(b) = self.right_bucket(parent, &key) else { continue };
+                let Some(b) = self.right_bucket(parent, &key) else {
+                    continue;
+                };
                 let mut e = self.alpha.buckets[b].head;
                 while e != NONE {
                     let next = self.alpha.entries[e].next;

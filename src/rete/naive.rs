@@ -53,7 +53,10 @@ impl Matcher for NaiveMatcher {
         let id = RuleId(self.rules.len() as u32);
         let now: BTreeSet<_> = all_matches(&rule, ctx).into_iter().collect();
         for t in &now {
-            self.changes.push(MatchChange::Assert { rule: id, token: Token { wmes: t.clone() } });
+            self.changes.push(MatchChange::Assert {
+                rule: id,
+                token: Token { wmes: t.clone() },
+            });
         }
         self.rules.push(Some(rule));
         self.sets.push(now);
@@ -64,7 +67,10 @@ impl Matcher for NaiveMatcher {
         if let Some(slot) = self.rules.get_mut(id.0 as usize) {
             *slot = None;
             for t in std::mem::take(&mut self.sets[id.0 as usize]) {
-                self.changes.push(MatchChange::Retract { rule: id, token: Token { wmes: t } });
+                self.changes.push(MatchChange::Retract {
+                    rule: id,
+                    token: Token { wmes: t },
+                });
             }
         }
     }
@@ -75,7 +81,11 @@ impl Matcher for NaiveMatcher {
 
     fn remove_wme(&mut self, w: WmeId, ctx: &Ctx) {
         // The WME is still in working memory: match as if it were gone.
-        let view = Ctx { wm: ctx.wm, syms: ctx.syms, hide: Some(w) };
+        let view = Ctx {
+            wm: ctx.wm,
+            syms: ctx.syms,
+            hide: Some(w),
+        };
         self.refresh(&view);
     }
 
@@ -94,13 +104,26 @@ impl Matcher for NaiveMatcher {
 /// Every match of `rule` in working memory: the WMEs for its top-level positive patterns,
 /// in rule order.
 pub fn all_matches(rule: &Rule, ctx: &Ctx) -> Vec<Box<[WmeId]>> {
-    let wmes: Vec<(WmeId, Wme)> =
-        ctx.wm.iter().filter(|(id, _)| Some(*id) != ctx.hide).map(|(i, w)| (i, *w)).collect();
+    let wmes: Vec<(WmeId, Wme)> = ctx
+        .wm
+        .iter()
+        .filter(|(id, _)| Some(*id) != ctx.hide)
+        .map(|(i, w)| (i, *w))
+        .collect();
     let mut out = Vec::new();
     let mut b = vec![None; rule.nvars as usize];
     let pos: Vec<&Pattern> = rule.positives().collect();
     let mut chosen = Vec::new();
-    search(rule, &pos, 0, &wmes, ctx.syms, &mut b, &mut chosen, &mut out);
+    search(
+        rule,
+        &pos,
+        0,
+        &wmes,
+        ctx.syms,
+        &mut b,
+        &mut chosen,
+        &mut out,
+    );
     out
 }
 
@@ -143,13 +166,12 @@ fn unify(p: &Pattern, w: &Wme, syms: &Symbols, b: &mut [Option<Symbol>]) -> bool
     }
     for (tests, val) in p.fields().into_iter().zip([w.id, w.attr, w.value]) {
         for t in tests {
-            match t {
-                Test::Eq(Operand::Var(v)) => match b[*v as usize] {
+            if let Test::Eq(Operand::Var(v)) = t {
+                match b[*v as usize] {
                     Some(x) if x != val => return false,
                     Some(_) => {}
                     None => b[*v as usize] = Some(val),
-                },
-                _ => {}
+                }
             }
         }
         for t in tests {
@@ -163,7 +185,13 @@ fn unify(p: &Pattern, w: &Wme, syms: &Symbols, b: &mut [Option<Symbol>]) -> bool
 
 /// Whether test `t` holds for field value `val` under bindings `b`. With `lenient`, a test
 /// against an unbound variable counts as holding (to be checked again when bound).
-pub fn field_ok(t: &Test, val: Symbol, syms: &Symbols, b: &[Option<Symbol>], lenient: bool) -> bool {
+pub fn field_ok(
+    t: &Test,
+    val: Symbol,
+    syms: &Symbols,
+    b: &[Option<Symbol>],
+    lenient: bool,
+) -> bool {
     let operand = |o: &Operand| match o {
         Operand::Const(c) => Some(*c),
         Operand::Var(v) => b[*v as usize],

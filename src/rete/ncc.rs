@@ -9,18 +9,20 @@
 //! the owner, the partner never sees a result before its owner exists, so no result
 //! buffer is needed.
 
+use super::Ctx;
 use super::alpha::PAD;
 use super::beta::Kind;
 use super::network::Rete;
 use super::store::NONE;
 use super::token::DYING;
-use super::Ctx;
 
 impl Rete {
     /// A token arrives at NCC `node`: run the subnetwork, then pass it on if unblocked.
     pub(crate) fn ncc_left(&mut self, node: u32, t: u32, cx: &Ctx) {
         self.mem_insert(node, t, &[PAD; 3]);
-        let Kind::Ncc { entry, .. } = self.nodes[node].kind else { return };
+        let Kind::Ncc { entry, .. } = self.nodes[node].kind else {
+            return;
+        };
         self.activate(entry, t, NONE, cx);
         if self.toks.pool[t].count == 0 {
             self.emit_children(node, t, NONE, cx);
@@ -29,7 +31,9 @@ impl Rete {
 
     /// The owner (NCC-node token) of result token `t` of partner `node`, and its NCC node.
     fn owner_of(&self, node: u32, t: u32) -> (u32, u32) {
-        let Kind::Partner { ncc } = self.nodes[node].kind else { return (NONE, NONE) };
+        let Kind::Partner { ncc } = self.nodes[node].kind else {
+            return (NONE, NONE);
+        };
         let up = self.nodes[node].depth - self.nodes[ncc].depth;
         (self.toks.up(t, up), ncc)
     }
@@ -60,7 +64,9 @@ impl Rete {
 
     /// Delete the matches below `owner` (not its subnetwork tokens).
     fn block_owner(&mut self, ncc: u32, owner: u32, cx: &Ctx) {
-        let Kind::Ncc { entry, .. } = self.nodes[ncc].kind else { return };
+        let Kind::Ncc { entry, .. } = self.nodes[ncc].kind else {
+            return;
+        };
         let mut c = self.toks.pool[owner].first_child;
         while c != NONE {
             let next = self.toks.pool[c].next_sib;

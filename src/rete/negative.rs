@@ -5,10 +5,10 @@
 //! it blocks or frees in one lookup. No per-pair records are kept: when a WME leaves, the
 //! same lookup and tests tell which tokens it was blocking.
 
+use super::Ctx;
 use super::alpha::fields;
 use super::network::Rete;
 use super::store::NONE;
-use super::Ctx;
 use crate::wm::{Symbol, WmeId};
 
 impl Rete {
@@ -36,7 +36,9 @@ impl Rete {
     /// A WME with fields `f` arrives at negative `node`: the tokens (from before this
     /// call) it joins with are blocked; those that were free lose their matches below.
     pub(crate) fn neg_right(&mut self, node: u32, f: &[Symbol; 3], cx: &Ctx) {
-        let Some(b) = self.left_bucket(node, f) else { return };
+        let Some(b) = self.left_bucket(node, f) else {
+            return;
+        };
         let mut t = self.buckets[b].head;
         while t != NONE {
             let next = self.toks.pool[t].mem_next;
@@ -53,7 +55,9 @@ impl Rete {
     /// A WME with fields `f` leaves negative `node`'s alpha memory: the tokens it was
     /// blocking count one blocker fewer; those now free are passed on.
     pub(crate) fn neg_removed(&mut self, node: u32, f: &[Symbol; 3], cx: &Ctx) {
-        let Some(b) = self.left_bucket(node, f) else { return };
+        let Some(b) = self.left_bucket(node, f) else {
+            return;
+        };
         let mut t = self.buckets[b].head;
         while t != NONE {
             let next = self.toks.pool[t].mem_next;

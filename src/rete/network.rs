@@ -264,7 +264,14 @@ impl Matcher for Rete {
     }
 
     fn match_set(&self, rule: RuleId) -> Vec<Token> {
-        let Some(Some(p)) = self.prods.get(rule.0 as usize) else { return Vec::new() };
-        self.memory(p.pnode).into_iter().map(|t| Token { wmes: self.token_wmes(p.pnode, t) }).collect()
+        let Some(Some(p)) = self.prods.get(rule.0 as usize) else {
+            return Vec::new();
+        };
+        self.memory(p.pnode)
+            .into_iter()
+            .map(|t| Token {
+                wmes: self.token_wmes(p.pnode, t),
+            })
+            .collect()
     }
 }

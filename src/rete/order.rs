@@ -93,6 +93,38 @@ pub(crate) fn mentioned(c: &Cond, out: &mut Vec<Var>) {
     }
 }
 
+/// The cheapest positive pattern among `pos` (its index in `pos` and its cost): lowest
+/// estimated cost, then the one whose identifier was bound most recently, then the first.
+fn best_positive(
+    conds: &[Cond],
+    pos: &[usize],
+    bound: &[bool],
+    when: &[usize],
+) -> Option<(usize, f64)> {
+    let recency = |p: &Pattern| {
+        p.id.iter()
+            .filter_map(|t| match t {
+                Test::Eq(Operand::Var(v)) if bound[*v as usize] => Some(when[*v as usize]),
+                _ => None,
+            })
+            .max()
+            .unwrap_or(0)
+    };
+    let mut best: Option<(usize, (f64, usize))> = None;
+    for (k, &i) in pos.iter().enumerate() {
+        let Cond::Pos(p) = &conds[i] else { continue };
+        let key = (cost(p, bound), recency(p));
+        let better = match best {
+            None => true,
+            Some((_, b)) => key.0 < b.0 || (key.0 == b.0 && key.1 > b.1),
+        };
+        if better {
+            best = Some((k, key));
+        }
+    }
+    best.map(|(k, (c, _))| (k, c))
+}
+
 /// The order (indices into `conds`) in which to build the conditions of one level (the
 /// top level or a conjunctive negation's body), given the variables bound before it.
 pub(crate) fn plan(conds: &[Cond], bound_before: &[bool]) -> Vec<usize> {
@@ -121,43 +153,34 @@ pub(crate) fn plan(conds: &[Cond], bound_before: &[bool]) -> Vec<usize> {
     }
     let mut order = Vec::with_capacity(conds.len());
     loop {
-        negs.retain(|(i, needs)| {
-            let ready = needs.iter().all(|&v| bound[v as usize]);
-            if ready {
-                order.push(*i);
-            }
-            !ready
-        });
-        if pos.is_empty() {
-            break;
+        let best = best_positive(conds, &pos, &bound, &when);
+        // A check (a pattern whose fields are all known) filters as cheaply as a
+        // negation and keeps the chains of similar productions alike, so it goes first.
+        let check = best.is_some_and(|(_, c)| c < 1.0);
+        if !check {
+            negs.retain(|(i, needs)| {
+                let ready = needs.iter().all(|&v| bound[v as usize]);
+                if ready {
+                    order.push(*i);
+                }
+                !ready
+            });
         }
-        let recency = |p: &Pattern| {
-            p.id.iter()
-                .filter_map(|t| match t {
-                    Test::Eq(Operand::Var(v)) if bound[*v as usize] => Some(when[*v as usize]),
-                    _ => None,
-                })
-                .max()
-                .unwrap_or(0)
-        };
-        let mut best = 0;
-        let mut best_key = (f64::INFINITY, 0usize);
-        for (k, &i) in pos.iter().enumerate() {
-            let Cond::Pos(p) = &conds[i] else { continue };
-            let key = (cost(p, &bound), recency(p));
-            if key.0 < best_key.0 || (key.0 == best_key.0 && key.1 > best_key.1) {
-                best = k;
-                best_key = key;
-            }
-        }
-        let i = pos.remove(best);
+        let Some((k, _)) = best else { break };
+        let i = pos.remove(k);
         order.push(i);
-        let step = order.len();
+        // Binding rank: later steps first; within a step the value field (the object
+        // reached) before the identifier (the object we came from).
+        let step = order.len() * 4;
         if let Cond::Pos(p) = &conds[i] {
-            for v in eq_vars(p) {
-                if !bound[v as usize] {
-                    bound[v as usize] = true;
-                    when[v as usize] = step;
+            for (f, tests) in p.fields().into_iter().enumerate() {
+                for t in tests {
+                    if let Test::Eq(Operand::Var(v)) = t
+                        && !bound[*v as usize]
+                    {
+                        bound[*v as usize] = true;
+                        when[*v as usize] = step + f;
+                    }
                 }
             }
         }
@@ -172,7 +195,12 @@ mod tests {
     use crate::wm::Symbols;
 
     fn pat(id: Vec<Test>, attr: Vec<Test>, value: Vec<Test>) -> Pattern {
-        Pattern { id, attr, value, acceptable: false }
+        Pattern {
+            id,
+            attr,
+            value,
+            acceptable: false,
+        }
     }
     fn v(x: Var) -> Vec<Test> {
         vec![Test::Eq(Operand::Var(x))]
@@ -181,22 +209,25 @@ mod tests {
     #[test]
     fn bound_value_lookup_beats_multivalued_attribute() {
         let mut syms = Symbols::new();
-        let (guest, name, name2) = (syms.str("guest"), syms.str("name"), syms.str("name2"));
+        let (guest, name, seating, name2) = (
+            syms.str("guest"),
+            syms.str("name"),
+            syms.str("seating"),
+            syms.str("name2"),
+        );
         let c = |s| vec![Test::Eq(Operand::Const(s))];
-        // (state <s> ^guest <g>) (<s> ^name2 <n>) (<g> ^name <n>)
         let mut sid = v(0);
         sid.push(Test::Goal);
+        // (state <s> ^seating <st> ^guest <g>) (<st> ^name2 <n>) (<g> ^name <n>)
         let conds = vec![
-            Cond::Pos(pat(sid.clone(), c(guest), v(1))),
-            Cond::Pos(pat(sid, c(name2), v(2))),
+            Cond::Pos(pat(sid.clone(), c(seating), v(3))),
+            Cond::Pos(pat(sid, c(guest), v(1))),
+            Cond::Pos(pat(v(3), c(name2), v(2))),
             Cond::Pos(pat(v(1), c(name), v(2))),
         ];
-        let order = plan(&conds, &[false; 3]);
-        // The state first, then ^name2 (bound id) — tie with ^guest broken by rule order —
-        // then the name lookup by value before the guest check.
-        assert_eq!(order[0], 0);
-        let o2 = plan(&conds[1..], &[true, false, false]);
-        assert_eq!(o2, vec![0, 1]);
+        // The seating first (the state's first attribute), then its ^name2 (the object
+        // reached most recently), then the guest found by name before the guest check.
+        assert_eq!(plan(&conds, &[false; 4]), vec![0, 2, 3, 1]);
     }
 
     #[test]
@@ -214,5 +245,12 @@ mod tests {
         // The negation mentioning only a local variable goes first; the other right after
         // the pattern that binds <1>.
         assert_eq!(order, vec![3, 1, 0, 2]);
+        // A check on bound fields goes before a ready negation.
+        let conds = vec![
+            Cond::Pos(pat(v(0), c(a), v(1))),
+            Cond::Neg(pat(v(1), c(b), vec![])),
+            Cond::Pos(pat(v(1), c(a), v(0))),
+        ];
+        assert_eq!(plan(&conds, &[false; 6]), vec![0, 2, 1]);
     }
 }

@@ -23,8 +23,12 @@ impl Rete {
 
     /// Report token `t` of production node `node` as asserted or retracted.
     pub(crate) fn record(&mut self, node: u32, t: u32, assert: bool) {
-        let Kind::Prod { rule, .. } = self.nodes[node].kind else { return };
-        let token = Token { wmes: self.token_wmes(node, t) };
+        let Kind::Prod { rule, .. } = self.nodes[node].kind else {
+            return;
+        };
+        let token = Token {
+            wmes: self.token_wmes(node, t),
+        };
         let rule = RuleId(rule);
         self.changes.push(if assert {
             MatchChange::Assert { rule, token }
@@ -35,7 +39,9 @@ impl Rete {
 
     /// The WMEs of production token `t`, in the rule's order of positive patterns.
     pub(crate) fn token_wmes(&self, node: u32, t: u32) -> Box<[WmeId]> {
-        let Kind::Prod { slots, .. } = &self.nodes[node].kind else { return Box::new([]) };
+        let Kind::Prod { slots, .. } = &self.nodes[node].kind else {
+            return Box::new([]);
+        };
         let mut out = vec![WmeId(0); slots.len()].into_boxed_slice();
         let (mut cur, mut depth) = (t, self.nodes[node].depth);
         for &(d, pos) in slots.iter() {
@@ -67,7 +73,9 @@ impl Rete {
             }
             out.sort_by(|a, b| {
                 let (ra, rb) = (rule_of(a), rule_of(b));
-                ra.cmp(&rb).then(kind(a).cmp(&kind(b))).then(token_of(a).cmp(token_of(b)))
+                ra.cmp(&rb)
+                    .then(kind(a).cmp(&kind(b)))
+                    .then(token_of(a).cmp(token_of(b)))
             });
             self.changes.truncate(self.mark);
             self.changes.extend(out);
@@ -97,5 +105,7 @@ fn kind(c: &MatchChange) -> u8 {
 }
 
 fn by_token(a: &MatchChange, b: &MatchChange) -> Ordering {
-    rule_of(a).cmp(&rule_of(b)).then_with(|| token_of(a).cmp(token_of(b)))
+    rule_of(a)
+        .cmp(&rule_of(b))
+        .then_with(|| token_of(a).cmp(token_of(b)))
 }

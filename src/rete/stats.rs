@@ -57,12 +57,20 @@ pub struct Stats {
 impl Stats {
     /// Bytes per token in the beta memories (all token storage over live tokens).
     pub fn bytes_per_token(&self) -> f64 {
-        if self.tokens == 0 { 0.0 } else { self.token_bytes as f64 / self.tokens as f64 }
+        if self.tokens == 0 {
+            0.0
+        } else {
+            self.token_bytes as f64 / self.tokens as f64
+        }
     }
 
     /// Bytes of alpha storage per WME held.
     pub fn alpha_bytes_per_wme(&self) -> f64 {
-        if self.wmes == 0 { 0.0 } else { self.alpha_bytes as f64 / self.wmes as f64 }
+        if self.wmes == 0 {
+            0.0
+        } else {
+            self.alpha_bytes as f64 / self.wmes as f64
+        }
     }
 }
 

@@ -76,7 +76,10 @@ pub(crate) struct Slots<T> {
 
 impl<T> Default for Slots<T> {
     fn default() -> Self {
-        Slots { items: Vec::new(), free: Vec::new() }
+        Slots {
+            items: Vec::new(),
+            free: Vec::new(),
+        }
     }
 }
 
@@ -111,7 +114,10 @@ impl<T> Slots<T> {
 
     /// Live records with their indices, in index order.
     pub(crate) fn iter(&self) -> impl Iterator<Item = (u32, &T)> {
-        self.items.iter().enumerate().filter_map(|(i, x)| x.as_ref().map(|x| (i as u32, x)))
+        self.items
+            .iter()
+            .enumerate()
+            .filter_map(|(i, x)| x.as_ref().map(|x| (i as u32, x)))
     }
 
     /// Number of live records.
@@ -229,7 +235,10 @@ mod tests {
         assert!(s.get(a).is_none());
         assert_eq!(s.free(a), None);
         assert_eq!(s.alloc("c".into()), a);
-        assert_eq!(s.iter().map(|(_, x)| x.as_str()).collect::<Vec<_>>(), ["c", "b"]);
+        assert_eq!(
+            s.iter().map(|(_, x)| x.as_str()).collect::<Vec<_>>(),
+            ["c", "b"]
+        );
     }
 
     #[test]
@@ -237,9 +246,18 @@ mod tests {
         use crate::wm::Symbol;
         let mut m: FxMap<(u32, [Symbol; 3]), u32> = FxMap::default();
         for i in 0..1000 {
-            m.insert((i % 7, [Symbol::Int(i as i64), Symbol::Str(i), Symbol::Id(3)]), i);
+            m.insert(
+                (
+                    i % 7,
+                    [Symbol::Int(i as i64), Symbol::Str(i), Symbol::Id(3)],
+                ),
+                i,
+            );
         }
         assert_eq!(m.len(), 1000);
-        assert_eq!(m[&(5, [Symbol::Int(12), Symbol::Str(12), Symbol::Id(3)])], 12);
+        assert_eq!(
+            m[&(5, [Symbol::Int(12), Symbol::Str(12), Symbol::Id(3)])],
+            12
+        );
     }
 }

@@ -60,8 +60,16 @@ impl Tokens {
     /// child and its WME's first token.
     #[inline]
     pub(crate) fn make(&mut self, node: u32, parent: u32, wme: u32, epoch: u32) -> u32 {
-        let next_sib = if parent == NONE { NONE } else { self.pool[parent].first_child };
-        let wme_next = if wme == NONE { NONE } else { self.by_wme[wme as usize] };
+        let next_sib = if parent == NONE {
+            NONE
+        } else {
+            self.pool[parent].first_child
+        };
+        let wme_next = if wme == NONE {
+            NONE
+        } else {
+            self.by_wme[wme as usize]
+        };
         let t = self.pool.alloc(Tok {
             parent,
             wme,
@@ -96,7 +104,15 @@ impl Tokens {
     /// the node's business).
     #[inline]
     pub(crate) fn unlink_and_free(&mut self, t: u32) {
-        let Tok { parent, wme, next_sib, prev_sib, wme_next, wme_prev, .. } = self.pool[t];
+        let Tok {
+            parent,
+            wme,
+            next_sib,
+            prev_sib,
+            wme_next,
+            wme_prev,
+            ..
+        } = self.pool[t];
         if prev_sib != NONE {
             self.pool[prev_sib].next_sib = next_sib;
         } else if parent != NONE {
