@@ -22,6 +22,48 @@ pub(crate) type Key = [Symbol; 3];
 /// Filler for key positions a key does not use.
 pub(crate) const PAD: Symbol = Symbol::Int(0);
 
+/// The name of a memory bucket (or dispatch entry): its owner (a node, an alpha index, a
+/// dispatch mask) and key values. Equality is exact; the hash folds the fields into one
+/// word, which is all the table needs and much cheaper than hashing each symbol.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct BucketKey {
+    /// The owner.
+    pub owner: u32,
+    /// The key values.
+    pub k: Key,
+}
+
+impl BucketKey {
+    /// The bucket key of `owner` for `k`.
+    #[inline]
+    pub(crate) fn new(owner: u32, k: Key) -> BucketKey {
+        BucketKey { owner, k }
+    }
+}
+
+/// A symbol as one word for hashing (distinct kinds get distinct offsets).
+#[inline]
+fn word(s: Symbol) -> u64 {
+    match s {
+        Symbol::Id(i) => i as u64 ^ 0x9e37_79b9_7f4a_7c15,
+        Symbol::Str(i) => i as u64 ^ 0xc2b2_ae3d_27d4_eb4f,
+        Symbol::Int(i) => i as u64,
+        Symbol::Float(b) => b.0 ^ 0x1656_67b1_9e37_79f9,
+    }
+}
+
+impl std::hash::Hash for BucketKey {
+    #[inline]
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        const K: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut x = self.owner as u64;
+        for s in self.k {
+            x = (x ^ word(s)).wrapping_mul(K).rotate_left(29);
+        }
+        h.write_u64(x);
+    }
+}
+
 /// The three fields of a WME, in order.
 #[inline]
 pub(crate) fn fields(w: &Wme) -> [Symbol; 3] {
@@ -33,6 +75,12 @@ pub(crate) fn fields(w: &Wme) -> [Symbol; 3] {
 pub(crate) fn masked(f: [Symbol; 3], mask: u8) -> Key {
     let pick = |i: usize| if mask & (1 << i) != 0 { f[i] } else { PAD };
     [pick(0), pick(1), pick(2)]
+}
+
+/// The dispatch entry for constant fields `mask` with values `f`.
+#[inline]
+fn dispatch_key(mask: u8, acceptable: bool, f: Key) -> BucketKey {
+    BucketKey::new(mask as u32 | (acceptable as u32) << 8, f)
 }
 
 /// A test of one field against constants.
@@ -92,9 +140,9 @@ impl AmemSpec {
             .fold(0, |m, i| m | (1 << i))
     }
 
-    fn dispatch_key(&self) -> (u8, bool, Key) {
+    fn dispatch_key(&self) -> BucketKey {
         let f = [0, 1, 2].map(|i| self.consts[i].unwrap_or(PAD));
-        (self.mask(), self.acceptable, f)
+        dispatch_key(self.mask(), self.acceptable, f)
     }
 
     /// Whether `w` passes every test (constants included).
@@ -199,10 +247,10 @@ pub(crate) struct AlphaNet {
     /// Index buckets.
     pub buckets: Pool<ABucket>,
     /// (index, key) → bucket, for hashed indexes.
-    pub map: FxMap<(u32, Key), u32>,
+    pub map: FxMap<BucketKey, u32>,
     /// Per WME (by arena index): head of its entry list.
     pub wme_entries: Vec<u32>,
-    dispatch: FxMap<(u8, bool, Key), Vec<u32>>,
+    dispatch: FxMap<BucketKey, Vec<u32>>,
     mask_users: [u32; 8],
     used_masks: Vec<u8>,
     by_spec: FxMap<AmemSpec, u32>,
@@ -214,7 +262,10 @@ impl AlphaNet {
         let start = out.len();
         let f = fields(wme);
         for &m in &self.used_masks {
-            if let Some(list) = self.dispatch.get(&(m, wme.acceptable, masked(f, m))) {
+            if let Some(list) = self
+                .dispatch
+                .get(&dispatch_key(m, wme.acceptable, masked(f, m)))
+            {
                 for &a in list {
                     if self.amems[a].spec.passes(wme, syms) {
                         out.push(a);
@@ -281,7 +332,7 @@ impl AlphaNet {
         if ix.mask == 0 {
             return ix.all;
         }
-        let key = (index, masked(fields(wme), ix.mask));
+        let key = BucketKey::new(index, masked(fields(wme), ix.mask));
         if let Some(&b) = self.map.get(&key) {
             return b;
         }
@@ -310,7 +361,8 @@ impl AlphaNet {
         self.buckets[bucket].len -= 1;
         let mask = self.indexes[index].mask;
         if self.buckets[bucket].len == 0 && mask != 0 {
-            self.map.remove(&(index, masked(fields(wme), mask)));
+            self.map
+                .remove(&BucketKey::new(index, masked(fields(wme), mask)));
             self.buckets.free(bucket);
         }
         self.entries.free(e);
@@ -323,7 +375,7 @@ impl AlphaNet {
         if ix.mask == 0 {
             Some(ix.all)
         } else {
-            self.map.get(&(index, *key)).copied()
+            self.map.get(&BucketKey::new(index, *key)).copied()
         }
     }
 
@@ -353,7 +405,7 @@ impl AlphaNet {
             all,
         });
         self.amems[a].indexes.push(ix);
-        let (m, _, _) = spec.dispatch_key();
+        let m = spec.mask();
         self.dispatch
             .entry(spec.dispatch_key())
             .or_default()
@@ -466,7 +518,7 @@ impl AlphaNet {
                 self.dispatch.remove(&dk);
             }
         }
-        self.mask_users[dk.0 as usize] -= 1;
+        self.mask_users[amem.spec.mask() as usize] -= 1;
         self.refresh_masks();
         self.by_spec.remove(&amem.spec);
     }

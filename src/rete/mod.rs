@@ -11,6 +11,7 @@
 //! [`naive::NaiveMatcher`], a brute-force specification used by the differential tests.
 
 mod alpha;
+pub mod bench;
 mod beta;
 mod build;
 pub mod compile;

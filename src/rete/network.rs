@@ -42,7 +42,7 @@
 //! assert_eq!(rete.match_set(p).len(), 1);
 //! ```
 
-use super::alpha::{AlphaNet, Key, fields};
+use super::alpha::{AlphaNet, BucketKey, fields};
 use super::beta::{BBucket, Kind, Node};
 use super::build::ShareKey;
 use super::cond::Rule;
@@ -73,7 +73,7 @@ pub struct Rete {
     pub(crate) toks: Tokens,
     pub(crate) buckets: Pool<BBucket>,
     /// (node, key) → bucket of the node's memory, for hashed memories.
-    pub(crate) left: FxMap<(u32, Key), u32>,
+    pub(crate) left: FxMap<BucketKey, u32>,
     pub(crate) prods: Vec<Option<Prod>>,
     pub(crate) share: FxMap<ShareKey, u32>,
     /// Which WMEs (by arena index) the network holds.

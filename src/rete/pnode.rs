@@ -54,31 +54,37 @@ impl Rete {
 
     /// Put the changes of the call that is ending in canonical order.
     pub(crate) fn finish_call(&mut self) {
-        let seg = &mut self.changes[self.mark..];
-        if self.canonical && seg.len() > 1 {
-            seg.sort_unstable_by(|a, b| by_token(a, b).then(kind(a).cmp(&kind(b))));
-            let mut out: Vec<MatchChange> = Vec::with_capacity(seg.len());
-            let mut i = 0;
-            while i < seg.len() {
-                let mut j = i;
-                let mut net = 0i32;
-                while j < seg.len() && by_token(&seg[i], &seg[j]) == Ordering::Equal {
-                    net += if kind(&seg[j]) == 1 { 1 } else { -1 };
-                    j += 1;
+        let (mark, len) = (self.mark, self.changes.len());
+        if self.canonical && len - mark > 1 {
+            let seg = &mut self.changes[mark..];
+            let first = kind(&seg[0]);
+            if seg.iter().all(|c| kind(c) == first) {
+                // One kind only (the common case): no token can occur twice.
+                seg.sort_unstable_by(by_token);
+            } else {
+                seg.sort_unstable_by(|a, b| by_token(a, b).then(kind(a).cmp(&kind(b))));
+                // Cancel: the net effect per token is one assert, one retract or nothing.
+                let (mut write, mut i) = (mark, mark);
+                while i < len {
+                    let mut j = i;
+                    let mut net = 0i32;
+                    while j < len && by_token(&self.changes[i], &self.changes[j]) == Ordering::Equal
+                    {
+                        net += if kind(&self.changes[j]) == 1 { 1 } else { -1 };
+                        j += 1;
+                    }
+                    if net != 0 {
+                        self.changes.swap(write, if net > 0 { j - 1 } else { i });
+                        write += 1;
+                    }
+                    i = j;
                 }
-                if net != 0 {
-                    out.push(seg[if net > 0 { j - 1 } else { i }].clone());
-                }
-                i = j;
+                self.changes.truncate(write);
+                // Retractions before assertions per rule; the sort is stable, so each
+                // part stays in token order.
+                self.changes[mark..]
+                    .sort_by(|a, b| rule_of(a).cmp(&rule_of(b)).then(kind(a).cmp(&kind(b))));
             }
-            out.sort_by(|a, b| {
-                let (ra, rb) = (rule_of(a), rule_of(b));
-                ra.cmp(&rb)
-                    .then(kind(a).cmp(&kind(b)))
-                    .then(token_of(a).cmp(token_of(b)))
-            });
-            self.changes.truncate(self.mark);
-            self.changes.extend(out);
         }
         self.mark = self.changes.len();
     }

@@ -1,7 +1,7 @@
 //! Counters and sizes of the network: how many nodes of each kind, tokens and alpha
 //! entries it holds, what they cost in bytes, and how many activations it has done.
 
-use super::alpha::{ABucket, Entry, Key};
+use super::alpha::{ABucket, BucketKey, Entry};
 use super::beta::{BBucket, Kind};
 use super::network::Rete;
 use super::token::Tok;
@@ -138,11 +138,11 @@ impl Rete {
         }
         s.token_bytes = self.toks.pool.capacity() * size_of::<Tok>()
             + self.buckets.capacity() * size_of::<BBucket>()
-            + self.left.capacity() * slot::<(u32, Key), u32>()
+            + self.left.capacity() * slot::<BucketKey, u32>()
             + self.toks.by_wme.capacity() * size_of::<u32>();
         s.alpha_bytes = self.alpha.entries.capacity() * size_of::<Entry>()
             + self.alpha.buckets.capacity() * size_of::<ABucket>()
-            + self.alpha.map.capacity() * slot::<(u32, Key), u32>()
+            + self.alpha.map.capacity() * slot::<BucketKey, u32>()
             + self.alpha.wme_entries.capacity() * size_of::<u32>();
         s
     }
