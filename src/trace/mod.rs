@@ -1,1 +1,213 @@
-//! Trace events and their writers (Soar-style text, JSON Lines).
+//! Trace events and their writers: Soar-style text at watch levels 0–5, and JSON Lines.
+//!
+//! # Brief overview
+//! The kernel emits typed [`Event`]s into a [`Tracer`]; one event stream feeds the text
+//! trace, the JSON trace and the statistics. Events are only built when a sink wants them
+//! (see [`Tracer::wants`]), so a silent run pays nothing. The text form follows Soar 9.6's
+//! own (`     1:    O: O1 (initialize)`, substates indented three spaces per level); the
+//! JSON form is one object per line with a `"event"` tag, documented in ARCHITECTURE.md.
+
+use serde::Serialize;
+use std::io::Write;
+
+/// One candidate of a decision, for "why was this operator chosen".
+#[derive(Clone, Debug, Serialize)]
+pub struct Candidate {
+    /// The operator (`O3`).
+    pub id: String,
+    /// Its `^name`, if it has one.
+    pub name: Option<String>,
+    /// The preferences for it, as Soar prints them (`+`, `=`, `> O4`, `= 0.7`).
+    pub preferences: Vec<String>,
+    /// Summed (or averaged) numeric-indifferent value, if any.
+    pub numeric: Option<f64>,
+}
+
+/// Something that happened in the kernel.
+#[derive(Clone, Debug, Serialize)]
+#[serde(tag = "event", rename_all = "kebab-case")]
+pub enum Event {
+    /// A phase began.
+    Phase {
+        /// `input`, `propose`, `decide`, `apply`, `output`.
+        phase: &'static str,
+        /// Decision cycle number (from 1).
+        decision: u64,
+    },
+    /// An operator was selected.
+    Operator {
+        /// Decision number.
+        decision: u64,
+        /// Goal depth of the state (1 = top).
+        level: u32,
+        /// The operator identifier.
+        id: String,
+        /// Its name.
+        name: Option<String>,
+        /// The candidates the decision chose among.
+        candidates: Vec<Candidate>,
+        /// How it was chosen: `unique`, `require`, `best`, or the exploration policy.
+        chosen_by: String,
+    },
+    /// A substate was created for an impasse.
+    Substate {
+        /// Decision number.
+        decision: u64,
+        /// Goal depth of the new state's superstate.
+        level: u32,
+        /// The new state (`S2`).
+        id: String,
+        /// `tie`, `conflict`, `constraint-failure`, `operator no-change`, `state no-change`.
+        impasse: String,
+        /// The items the impasse is over.
+        items: Vec<String>,
+    },
+    /// A production fired or retracted.
+    Firing {
+        /// The production.
+        production: String,
+        /// True for a retraction.
+        retract: bool,
+        /// Goal depth it matched at.
+        level: u32,
+        /// o-supported.
+        o_support: bool,
+    },
+    /// A WME entered or left working memory.
+    Wme {
+        /// True for an addition.
+        add: bool,
+        /// Timetag.
+        timetag: u64,
+        /// `(S1 ^attr value)` as text.
+        text: String,
+    },
+    /// A preference entered or left preference memory.
+    Preference {
+        /// True for an addition.
+        add: bool,
+        /// As Soar prints it: `(S1 ^operator O1 +)`.
+        text: String,
+        /// The production that made it.
+        production: String,
+    },
+    /// Text from `(write)`.
+    Output {
+        /// The text.
+        text: String,
+    },
+    /// A warning (bad RHS call, max elaborations, ...).
+    Warning {
+        /// The message.
+        message: String,
+    },
+}
+
+/// Where trace events go.
+pub struct Tracer {
+    /// Soar watch level for the text trace (0 = only `(write)` output and warnings).
+    pub watch: u8,
+    text: Option<Box<dyn Write>>,
+    json: Option<Box<dyn Write>>,
+    captured: Option<String>,
+}
+
+impl Default for Tracer {
+    fn default() -> Self {
+        Tracer { watch: 1, text: None, json: None, captured: None }
+    }
+}
+
+impl Tracer {
+    /// A tracer that writes nothing.
+    pub fn silent() -> Tracer {
+        Tracer { watch: 0, ..Default::default() }
+    }
+
+    /// Send the text trace to `w`.
+    pub fn text_to(&mut self, w: Box<dyn Write>) {
+        self.text = Some(w);
+    }
+
+    /// Send the JSON Lines trace to `w`.
+    pub fn json_to(&mut self, w: Box<dyn Write>) {
+        self.json = Some(w);
+    }
+
+    /// Keep the text trace in memory (for tests and the library API); see [`Tracer::take_captured`].
+    pub fn capture(&mut self) {
+        self.captured = Some(String::new());
+    }
+
+    /// The captured text so far, emptying the buffer.
+    pub fn take_captured(&mut self) -> String {
+        self.captured.as_mut().map(std::mem::take).unwrap_or_default()
+    }
+
+    /// Whether an event needing watch level `level` would go anywhere.
+    pub fn wants(&self, level: u8) -> bool {
+        self.json.is_some() || ((self.text.is_some() || self.captured.is_some()) && self.watch >= level)
+    }
+
+    /// Record an event.
+    pub fn emit(&mut self, e: &Event) {
+        if let Some(j) = self.json.as_mut() {
+            if let Ok(line) = serde_json::to_string(e) {
+                let _ = writeln!(j, "{line}");
+            }
+        }
+        if self.text.is_none() && self.captured.is_none() {
+            return;
+        }
+        if let Some(t) = text_line(e, self.watch) {
+            if let Some(c) = self.captured.as_mut() {
+                c.push_str(&t);
+            }
+            if let Some(w) = self.text.as_mut() {
+                let _ = w.write_all(t.as_bytes());
+            }
+        }
+    }
+
+    /// Flush the writers.
+    pub fn flush(&mut self) {
+        if let Some(w) = self.text.as_mut() {
+            let _ = w.flush();
+        }
+        if let Some(w) = self.json.as_mut() {
+            let _ = w.flush();
+        }
+    }
+}
+
+/// Soar's indentation for a decision line at goal depth `level`.
+fn indent(level: u32) -> String {
+    " ".repeat(1 + 3 * level as usize)
+}
+
+/// The text form of an event at a watch level, with its line end; `None` if the level hides it.
+pub fn text_line(e: &Event, watch: u8) -> Option<String> {
+    match e {
+        Event::Output { text } => Some(text.clone()),
+        Event::Warning { message } => Some(format!("Warning: {message}\n")),
+        Event::Operator { decision, level, id, name, .. } if watch >= 1 => Some(format!(
+            "{decision:>6}:{}O: {id}{}\n",
+            indent(*level),
+            name.as_ref().map(|n| format!(" ({n})")).unwrap_or_default()
+        )),
+        Event::Substate { decision, level, id, impasse, .. } if watch >= 1 => {
+            Some(format!("{decision:>6}:{}==>S: {id} ({impasse})\n", indent(*level)))
+        }
+        Event::Phase { phase, .. } if watch >= 2 => Some(format!("--- {phase} phase ---\n")),
+        Event::Firing { production, retract, .. } if watch >= 3 => {
+            Some(format!("{} {production}\n", if *retract { "Retracting" } else { "Firing" }))
+        }
+        Event::Wme { add, timetag, text } if watch >= 4 => {
+            Some(format!("{}: ({timetag}: {})\n", if *add { "=>WM" } else { "<=WM" }, &text[1..text.len() - 1]))
+        }
+        Event::Preference { add, text, production } if watch >= 5 => {
+            Some(format!("{} {text} ({production})\n", if *add { "-->" } else { "<--" }))
+        }
+        _ => None,
+    }
+}

@@ -215,9 +215,15 @@ impl fmt::Display for SymbolDisplay<'_> {
     }
 }
 
-/// Soar prints floats with six digits after the point (`%f`); we keep that format.
+/// A float as text: the shortest form that reads back as the same number, always with a
+/// decimal point so that it reads back as a float (`2.0`, `0.5`, `1e-7`).
 pub fn format_float(x: f64) -> String {
-    format!("{x:.6}")
+    let s = format!("{x:?}");
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
 }
 
 /// Whether a string constant must be written between bars to read back as the same symbol.

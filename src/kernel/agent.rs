@@ -1,0 +1,963 @@
+//! The agent: working memory, the matcher, preference memory and the goal stack as
+//! separate values, and the decision cycle that drives them.
+//!
+//! The phases follow Soar 9.6 (`run_soar.cpp`, `decide.cpp`, `consistency.cpp`):
+//! input → propose (i-supported elaboration waves to quiescence) → decide → apply (waves,
+//! i-activity before o-activity at each level, the highest active goal first) → output.
+//! Match-set changes from the matcher are queued per goal level; within one goal the most
+//! recently matched instantiation fires first, as in Soar, which is what makes identifier
+//! numbering (`O3`, `O5`, ...) agree with Soar's traces.
+
+use super::exploration::Exploration;
+use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, non_context_values};
+use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
+use super::rhs::{self, FnCtx, Halt};
+use crate::lang::ast;
+use crate::rete::naive::NaiveMatcher;
+use crate::rete::{Ctx, MatchChange, Matcher, RuleId, Token, bindings};
+use crate::trace::{Event, Tracer};
+use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
+use rand::SeedableRng;
+use rand::rngs::ChaCha8Rng;
+use std::collections::HashMap;
+use std::time::Duration;
+
+/// The phases of a decision cycle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Phase {
+    /// Input.
+    Input,
+    /// Proposal.
+    Propose,
+    /// Decision.
+    Decide,
+    /// Application.
+    Apply,
+    /// Output.
+    Output,
+}
+
+impl Phase {
+    /// The phase's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Input => "input",
+            Phase::Propose => "propose",
+            Phase::Decide => "decide",
+            Phase::Apply => "apply",
+            Phase::Output => "output",
+        }
+    }
+}
+
+/// Kernel settings (`max-elaborations`, `max-goal-depth`, exploration).
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// Elaboration cycles per phase before the kernel moves on (Soar: 100).
+    pub max_elaborations: u32,
+    /// Deepest goal stack (Soar: 100).
+    pub max_goal_depth: u32,
+    /// The phase after which a decision-count run stops (Soar's `stop-phase`).
+    pub stop_phase: Phase,
+    /// How indifferent candidates are chosen.
+    pub exploration: Exploration,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            max_elaborations: 100,
+            max_goal_depth: 100,
+            stop_phase: Phase::Apply,
+            exploration: Exploration::default(),
+        }
+    }
+}
+
+/// Counters, as Soar's `stats` reports them.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct Stats {
+    /// Decision cycles completed.
+    pub decisions: u64,
+    /// Elaboration cycles.
+    pub elaboration_cycles: u64,
+    /// Elaboration cycles that fired o-supported productions.
+    pub pe_cycles: u64,
+    /// Production firings.
+    pub firings: u64,
+    /// WMEs added.
+    pub wme_additions: u64,
+    /// WMEs removed.
+    pub wme_removals: u64,
+    /// Largest working memory.
+    pub max_wm_size: usize,
+    /// Time spent in the kernel.
+    #[serde(serialize_with = "secs")]
+    pub kernel_time: Duration,
+}
+
+fn secs<S: serde::Serializer>(d: &Duration, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64(d.as_secs_f64())
+}
+
+/// Why a run stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StopReason {
+    /// `(halt)`.
+    Halted,
+    /// `(succeeded)`.
+    Succeeded,
+    /// `(failed)`.
+    Failed,
+    /// `(interrupt)` or an `:interrupt` production.
+    Interrupted,
+    /// The requested number of decisions ran.
+    DecisionLimit,
+    /// The goal stack grew past `max-goal-depth`.
+    GoalDepthExceeded,
+}
+
+#[derive(Clone, Debug)]
+pub(super) struct Inst {
+    pub(super) prod: usize,
+    pub(super) rule: RuleId,
+    pub(super) token: Box<[WmeId]>,
+    pub(super) level: u32,
+    pub(super) prefs: Vec<PrefId>,
+    pub(super) o: bool,
+}
+
+#[derive(Clone, Debug)]
+pub(super) struct Pending {
+    pub(super) rule: RuleId,
+    pub(super) token: Box<[WmeId]>,
+    pub(super) level: u32,
+    pub(super) o: bool,
+}
+
+#[derive(Clone, Debug)]
+pub(super) struct Goal {
+    pub(super) id: Symbol,
+    pub(super) level: u32,
+    pub(super) slot: usize,
+    /// Architectural WMEs of the state (`^type`, `^superstate`, `^impasse`, ...).
+    pub(super) wmes: Vec<WmeId>,
+    /// The impasse this state is for (none for the top state).
+    pub(super) impasse: ImpasseKind,
+    /// `operator` or `state`.
+    pub(super) attribute: Option<Symbol>,
+    /// `^item` WMEs by value.
+    pub(super) items: Vec<(Symbol, WmeId)>,
+    /// `^item-count` and `^non-numeric*` WMEs.
+    pub(super) counts: Vec<WmeId>,
+}
+
+/// Well-known symbols.
+#[derive(Clone, Copy, Debug)]
+pub struct Known {
+    /// `operator`
+    pub operator: Symbol,
+    /// `name`
+    pub name: Symbol,
+    /// `state`
+    pub state: Symbol,
+    /// `nil`
+    pub nil: Symbol,
+}
+
+/// A Soar agent.
+pub struct Agent {
+    /// The symbol table.
+    pub syms: Symbols,
+    /// Working memory.
+    pub wm: WorkingMemory,
+    pub(super) matcher: Box<dyn Matcher>,
+    /// Loaded productions (excised ones are `None`).
+    pub(super) prods: Vec<Option<Production>>,
+    pub(super) by_rule: HashMap<RuleId, usize>,
+    pub(super) by_name: HashMap<String, usize>,
+    pub(super) insts: HashMap<u64, Inst>,
+    pub(super) inst_by_token: HashMap<(RuleId, Box<[WmeId]>), u64>,
+    pub(super) next_inst: u64,
+    pub(super) pending: Vec<Pending>,
+    pub(super) retractions: Vec<(u64, u32)>,
+    pub(super) prefs: Vec<Option<Pref>>,
+    pub(super) free_prefs: Vec<u32>,
+    pub(super) slots: Vec<Slot>,
+    pub(super) slot_index: HashMap<(Symbol, Symbol), usize>,
+    pub(super) changed_slots: Vec<usize>,
+    pub(super) goals: Vec<Goal>,
+    pub(super) id_level: Vec<u32>,
+    pub(super) add_buffer: Vec<WmeId>,
+    pub(super) remove_buffer: Vec<WmeId>,
+    pub(super) highest_changed: Option<u32>,
+    /// Settings.
+    pub settings: Settings,
+    /// Counters.
+    pub stats: Stats,
+    /// Where trace events go.
+    pub tracer: Tracer,
+    pub(super) rng: ChaCha8Rng,
+    pub(super) gensym: u64,
+    pub(super) halt: Option<Halt>,
+    pub(super) phase: Phase,
+    pub(super) e_cycles_this_phase: u32,
+    /// Well-known symbols.
+    pub known: Known,
+    /// `I2`, the input link.
+    pub input_link: Symbol,
+    /// `I3`, the output link.
+    pub output_link: Symbol,
+    pub(super) changes: Vec<MatchChange>,
+    /// The goal stack outgrew `max-goal-depth`.
+    pub(super) goal_depth_exceeded: bool,
+    /// Warnings produced while running (bad RHS calls, max elaborations).
+    pub warnings: Vec<String>,
+}
+
+impl Agent {
+    /// A new agent with Soar's top state, matching with `matcher`, seeded with `seed`.
+    pub fn with_matcher(matcher: Box<dyn Matcher>, seed: u64) -> Agent {
+        let mut syms = Symbols::new();
+        let known = Known {
+            operator: syms.str("operator"),
+            name: syms.str("name"),
+            state: syms.str("state"),
+            nil: syms.str("nil"),
+        };
+        let mut a = Agent {
+            syms,
+            wm: WorkingMemory::new(),
+            matcher,
+            prods: Vec::new(),
+            by_rule: HashMap::new(),
+            by_name: HashMap::new(),
+            insts: HashMap::new(),
+            inst_by_token: HashMap::new(),
+            next_inst: 1,
+            pending: Vec::new(),
+            retractions: Vec::new(),
+            prefs: Vec::new(),
+            free_prefs: Vec::new(),
+            slots: Vec::new(),
+            slot_index: HashMap::new(),
+            changed_slots: Vec::new(),
+            goals: Vec::new(),
+            id_level: Vec::new(),
+            add_buffer: Vec::new(),
+            remove_buffer: Vec::new(),
+            highest_changed: None,
+            settings: Settings::default(),
+            stats: Stats::default(),
+            tracer: Tracer::silent(),
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            gensym: 0,
+            halt: None,
+            phase: Phase::Input,
+            e_cycles_this_phase: 0,
+            known,
+            input_link: known.nil,
+            output_link: known.nil,
+            changes: Vec::new(),
+            goal_depth_exceeded: false,
+            warnings: Vec::new(),
+        };
+        a.create_goal(None, ImpasseKind::None, None, &[]);
+        let s1 = a.goals[0].id;
+        let io = a.new_id('I', 1);
+        let il = a.new_id('I', 1);
+        let ol = a.new_id('I', 1);
+        let (io_s, il_s, ol_s) = (a.syms.str("io"), a.syms.str("input-link"), a.syms.str("output-link"));
+        let w1 = a.wm_add(s1, io_s, io, false);
+        let w2 = a.wm_add(io, il_s, il, false);
+        let w3 = a.wm_add(io, ol_s, ol, false);
+        a.goals[0].wmes.extend([w1, w2, w3]);
+        a.input_link = il;
+        a.output_link = ol;
+        a.flush_wm();
+        a
+    }
+
+    /// A new agent using the default matcher.
+    pub fn new(seed: u64) -> Agent {
+        Agent::with_matcher(Box::new(NaiveMatcher::new()), seed)
+    }
+
+    /// Re-seed the random generator (Soar's `srand`).
+    pub fn srand(&mut self, seed: u64) {
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+    }
+
+    /// The top state (`S1`).
+    pub fn top_state(&self) -> Symbol {
+        self.goals[0].id
+    }
+
+    /// The state identifiers from the top down.
+    pub fn goal_stack(&self) -> Vec<Symbol> {
+        self.goals.iter().map(|g| g.id).collect()
+    }
+
+    /// The selected operator of the state at depth `level` (1 = top), if any.
+    pub fn selected_operator(&self, level: u32) -> Option<Symbol> {
+        let g = self.goals.get(level as usize - 1)?;
+        self.slots[g.slot].wmes.first().map(|(v, _)| *v)
+    }
+
+    /// How the run stopped, if a right-hand side asked it to.
+    pub fn halted(&self) -> Option<Halt> {
+        self.halt
+    }
+
+    /// The loaded productions.
+    pub fn productions(&self) -> impl Iterator<Item = &Production> {
+        self.prods.iter().flatten()
+    }
+
+    /// A production by name.
+    pub fn production(&self, name: &str) -> Option<&Production> {
+        self.by_name.get(name).and_then(|&i| self.prods[i].as_ref())
+    }
+
+    /// The current match set of a production: each instantiation's WMEs.
+    pub fn matches(&self, name: &str) -> Vec<Token> {
+        let Some(&i) = self.by_name.get(name) else { return vec![] };
+        let rule = self.rule_of(i);
+        self.matcher.match_set(rule)
+    }
+
+    pub(super) fn rule_of(&self, prod: usize) -> RuleId {
+        *self.by_rule.iter().find(|(_, p)| **p == prod).map(|(r, _)| r).expect("rule of production")
+    }
+
+    pub(super) fn new_id(&mut self, letter: char, level: u32) -> Symbol {
+        let s = self.syms.new_id(letter);
+        if let Symbol::Id(i) = s {
+            if self.id_level.len() <= i as usize {
+                self.id_level.resize(i as usize + 1, 0);
+            }
+            self.id_level[i as usize] = level;
+        }
+        s
+    }
+
+    /// Goal level of an identifier (0 for constants and unknown ones).
+    pub fn level_of(&self, s: Symbol) -> u32 {
+        match s {
+            Symbol::Id(i) => self.id_level.get(i as usize).copied().unwrap_or(0),
+            _ => 0,
+        }
+    }
+
+    // ----- productions -----
+
+    /// Add (or replace, as Soar does with a duplicate name) a production.
+    pub fn add_production(&mut self, p: &ast::Production) -> Result<(), ProductionError> {
+        let prod = Production::compile(p, &mut self.syms)?;
+        if self.by_name.contains_key(&prod.name) {
+            self.excise(&prod.name);
+        }
+        let idx = self.prods.len();
+        let rule = prod.lhs.clone();
+        self.by_name.insert(prod.name.clone(), idx);
+        self.prods.push(Some(prod));
+        let ctx = Ctx::new(&self.wm, &self.syms);
+        let id = self.matcher.add_rule(rule, &ctx);
+        self.by_rule.insert(id, idx);
+        self.take_matches();
+        Ok(())
+    }
+
+    /// Excise a production: its instantiations retract. Returns whether it existed.
+    pub fn excise(&mut self, name: &str) -> bool {
+        let Some(idx) = self.by_name.remove(name) else { return false };
+        let rule = self.rule_of(idx);
+        let ctx = Ctx::new(&self.wm, &self.syms);
+        self.matcher.remove_rule(rule, &ctx);
+        self.take_matches();
+        // Retract its instantiations now (as Soar's excise does).
+        let insts: Vec<u64> = self.insts.iter().filter(|(_, i)| i.prod == idx).map(|(k, _)| *k).collect();
+        for k in insts {
+            self.retract_instantiation(k);
+        }
+        self.retractions.retain(|(k, _)| self.insts.contains_key(k));
+        self.by_rule.remove(&rule);
+        self.prods[idx] = None;
+        self.flush_wm();
+        true
+    }
+
+    // ----- working memory -----
+
+    pub(super) fn wm_add(&mut self, id: Symbol, attr: Symbol, value: Symbol, acceptable: bool) -> WmeId {
+        let w = self.wm.add(id, attr, value, acceptable);
+        self.add_buffer.push(w);
+        self.stats.wme_additions += 1;
+        if let (Symbol::Id(_), Symbol::Id(_)) = (id, value) {
+            let (li, lv) = (self.level_of(id), self.level_of(value));
+            if li != 0 && (lv == 0 || lv > li) {
+                self.promote(value, li);
+            }
+        }
+        if self.tracer.wants(4) {
+            let e = Event::Wme { add: true, timetag: self.wm.wme(w).timetag, text: self.wme_text(w) };
+            self.tracer.emit(&e);
+        }
+        w
+    }
+
+    pub(super) fn promote(&mut self, id: Symbol, level: u32) {
+        let mut stack = vec![id];
+        while let Some(s) = stack.pop() {
+            let Symbol::Id(i) = s else { continue };
+            if self.syms.is_goal(s) {
+                continue;
+            }
+            let cur = self.id_level.get(i as usize).copied().unwrap_or(0);
+            if cur != 0 && cur <= level {
+                continue;
+            }
+            if self.id_level.len() <= i as usize {
+                self.id_level.resize(i as usize + 1, 0);
+            }
+            self.id_level[i as usize] = level;
+            for (_, w) in self.wm.iter() {
+                if w.id == s && w.value.is_id() {
+                    stack.push(w.value);
+                }
+            }
+        }
+    }
+
+    pub(super) fn wm_remove(&mut self, w: WmeId) {
+        if let Some(pos) = self.add_buffer.iter().position(|x| *x == w) {
+            self.add_buffer.remove(pos);
+            if self.tracer.wants(4) {
+                let e = Event::Wme { add: false, timetag: self.wm.wme(w).timetag, text: self.wme_text(w) };
+                self.tracer.emit(&e);
+            }
+            self.wm.remove(w);
+            self.stats.wme_removals += 1;
+            return;
+        }
+        if !self.remove_buffer.contains(&w) {
+            self.remove_buffer.push(w);
+        }
+    }
+
+    /// Apply buffered WME changes to the matcher (Soar's `do_buffered_wm_changes`).
+    pub(super) fn flush_wm(&mut self) {
+        let adds = std::mem::take(&mut self.add_buffer);
+        for w in adds.into_iter().rev() {
+            let ctx = Ctx::new(&self.wm, &self.syms);
+            self.matcher.add_wme(w, &ctx);
+            self.take_matches();
+        }
+        let removes = std::mem::take(&mut self.remove_buffer);
+        for w in removes.into_iter().rev() {
+            if self.wm.get(w).is_none() {
+                continue;
+            }
+            if self.tracer.wants(4) {
+                let e = Event::Wme { add: false, timetag: self.wm.wme(w).timetag, text: self.wme_text(w) };
+                self.tracer.emit(&e);
+            }
+            let ctx = Ctx::new(&self.wm, &self.syms);
+            self.matcher.remove_wme(w, &ctx);
+            self.wm.remove(w);
+            self.stats.wme_removals += 1;
+            self.take_matches();
+        }
+        self.stats.max_wm_size = self.stats.max_wm_size.max(self.wm.len());
+    }
+
+    /// Text of a WME, `(S1 ^name hanoi)`.
+    pub fn wme_text(&self, w: WmeId) -> String {
+        let w = self.wm.wme(w);
+        format!(
+            "({} ^{} {}{})",
+            self.syms.display(w.id),
+            self.syms.display(w.attr),
+            self.syms.display(w.value),
+            if w.acceptable { " +" } else { "" }
+        )
+    }
+
+    /// Add a WME from outside (the input link), effective at once.
+    pub fn add_input(&mut self, id: Symbol, attr: Symbol, value: Symbol) -> WmeId {
+        let w = self.wm_add(id, attr, value, false);
+        self.flush_wm();
+        w
+    }
+
+    /// Remove a WME added with [`Agent::add_input`].
+    pub fn remove_input(&mut self, w: WmeId) {
+        self.wm_remove(w);
+        self.flush_wm();
+    }
+
+    /// A new identifier for input structures (level 1).
+    pub fn new_input_id(&mut self, letter: char) -> Symbol {
+        self.new_id(letter, 1)
+    }
+
+    // ----- match set changes -----
+
+    pub(super) fn take_matches(&mut self) {
+        let mut changes = std::mem::take(&mut self.changes);
+        self.matcher.take_changes(&mut changes);
+        for c in changes.drain(..) {
+            match c {
+                MatchChange::Assert { rule, token } => {
+                    let Some(&prod) = self.by_rule.get(&rule) else { continue };
+                    let level = self.match_level(&token.wmes);
+                    let o = self.classify(prod, rule, &token);
+                    self.pending.push(Pending { rule, token: token.wmes, level, o });
+                }
+                MatchChange::Retract { rule, token } => {
+                    if let Some(pos) = self.pending.iter().rposition(|p| p.rule == rule && p.token == token.wmes) {
+                        self.pending.remove(pos);
+                    } else if let Some(&k) = self.inst_by_token.get(&(rule, token.wmes.clone())) {
+                        let level = self.insts[&k].level;
+                        self.retractions.push((k, level));
+                    }
+                }
+            }
+        }
+        self.changes = changes;
+    }
+
+    /// The goal an instantiation matches at: the deepest state among its WMEs' identifiers.
+    pub(super) fn match_level(&self, wmes: &[WmeId]) -> u32 {
+        let mut level = 0;
+        for w in wmes {
+            let id = self.wm.wme(*w).id;
+            if self.syms.is_goal(id) {
+                level = level.max(self.level_of(id));
+            }
+        }
+        if level == 0 { 1 } else { level }
+    }
+
+    /// Soar 9.6's support rule for an instantiation (`calculate_support_for_instantiation_preferences`).
+    pub(super) fn classify(&self, prod: usize, rule: RuleId, token: &Token) -> bool {
+        let p = self.prods[prod].as_ref().expect("live production");
+        match p.support {
+            DeclaredSupport::O => return true,
+            DeclaredSupport::I => return false,
+            DeclaredSupport::Undeclared => {}
+        }
+        let _ = rule;
+        let ctx = Ctx::new(&self.wm, &self.syms);
+        let b = bindings(&p.lhs, token, &ctx);
+        let bound = |v: &RhsValue| match v {
+            RhsValue::Var(x) => b.get(*x as usize).copied().flatten(),
+            RhsValue::Const(c) => Some(*c),
+            RhsValue::Call(..) => None,
+        };
+        for a in &p.actions {
+            if let Action::Make { id, attr: RhsValue::Const(at), pref: PrefType::Acceptable, .. } = a
+                && *at == self.known.operator
+                && let Some(s) = bound(id)
+                && self.syms.is_goal(s)
+            {
+                return false;
+            }
+        }
+        let mut lowest: Option<Symbol> = None;
+        for w in token.wmes.iter() {
+            let id = self.wm.wme(*w).id;
+            if self.syms.is_goal(id) && lowest.is_none_or(|l| self.level_of(id) > self.level_of(l)) {
+                lowest = Some(id);
+            }
+        }
+        let Some(lowest) = lowest else { return false };
+        let (mut o, mut op_elab) = (false, false);
+        for w in token.wmes.iter() {
+            let w = self.wm.wme(*w);
+            if w.attr == self.known.operator && !w.acceptable && w.id == lowest {
+                for a in &p.actions {
+                    if let Action::Make { id, .. } = a {
+                        if bound(id) == Some(w.value) {
+                            op_elab = true;
+                        } else {
+                            o = true;
+                        }
+                    }
+                }
+            }
+        }
+        o && !op_elab
+    }
+
+    // ----- firing -----
+
+    pub(super) fn eval(&mut self, v: &RhsValue, b: &mut [Option<Symbol>], letters: &[char], level: u32, out: &mut String) -> Result<Option<Symbol>, String> {
+        Ok(match v {
+            RhsValue::Const(c) => Some(*c),
+            RhsValue::Var(x) => match b[*x as usize] {
+                Some(s) => Some(s),
+                None => {
+                    let s = self.new_id(letters[*x as usize], level.max(1));
+                    b[*x as usize] = Some(s);
+                    Some(s)
+                }
+            },
+            RhsValue::Call(name, args) => {
+                let mut vals = Vec::with_capacity(args.len());
+                for a in args {
+                    match self.eval(a, b, letters, level, out)? {
+                        Some(s) => vals.push(s),
+                        None => return Err(format!("an argument of ({name}) has no value")),
+                    }
+                }
+                let decisions = self.stats.decisions + 1;
+                let mut cx = FnCtx {
+                    syms: &mut self.syms,
+                    rng: &mut self.rng,
+                    out,
+                    halt: &mut self.halt,
+                    gensym: &mut self.gensym,
+                    decisions,
+                };
+                rhs::call(name, &vals, &mut cx)?
+            }
+        })
+    }
+
+    pub(super) fn fire(&mut self, p: Pending) -> u64 {
+        let prod_idx = self.by_rule[&p.rule];
+        let prod = self.prods[prod_idx].take().expect("live production");
+        let ctx = Ctx::new(&self.wm, &self.syms);
+        let mut b = bindings(&prod.lhs, &Token { wmes: p.token.clone() }, &ctx);
+        b.resize(prod.nvars, None);
+        let key = self.next_inst;
+        self.next_inst += 1;
+        let mut out = String::new();
+        let mut made = Vec::new();
+        for a in &prod.actions {
+            match a {
+                Action::Make { id, attr, value, pref, referent } => {
+                    let r = (|| -> Result<Option<(Symbol, Symbol, Symbol, Option<Symbol>)>, String> {
+                        let Some(idv) = self.eval(id, &mut b, &prod.letters, p.level, &mut out)? else {
+                            return Ok(None);
+                        };
+                        if !idv.is_id() {
+                            return Err(format!("the identifier of an action is {}, not an identifier", self.syms.display(idv)));
+                        }
+                        let lvl = self.level_of(idv);
+                        let Some(at) = self.eval(attr, &mut b, &prod.letters, lvl, &mut out)? else { return Ok(None) };
+                        let Some(val) = self.eval(value, &mut b, &prod.letters, lvl, &mut out)? else { return Ok(None) };
+                        let rf = match referent {
+                            Some(r) => self.eval(r, &mut b, &prod.letters, lvl, &mut out)?,
+                            None => None,
+                        };
+                        Ok(Some((idv, at, val, rf)))
+                    })();
+                    match r {
+                        Ok(Some((idv, at, val, rf))) => {
+                            let mut ty = *pref;
+                            if ty == PrefType::BinaryIndifferent && rf.is_some_and(|r| r.as_f64().is_some()) {
+                                ty = PrefType::NumericIndifferent;
+                            }
+                            if ty.is_binary() && rf.is_none() {
+                                continue;
+                            }
+                            let pid = self.alloc_pref(Pref {
+                                ty,
+                                id: idv,
+                                attr: at,
+                                value: val,
+                                referent: rf,
+                                o_supported: p.o,
+                                inst: Some(InstId(key)),
+                                level: p.level,
+                                production: prod_idx,
+                                in_tm: false,
+                            });
+                            made.push(pid);
+                        }
+                        Ok(None) => {}
+                        Err(e) => self.warn(format!("{}: {e}", prod.name)),
+                    }
+                }
+                Action::Call(name, args) => {
+                    let call = RhsValue::Call(name.clone(), args.clone());
+                    if let Err(e) = self.eval(&call, &mut b, &prod.letters, p.level, &mut out) {
+                        self.warn(format!("{}: {e}", prod.name));
+                    }
+                }
+            }
+        }
+        if prod.interrupt && self.halt.is_none() {
+            self.halt = Some(Halt::Interrupted);
+        }
+        self.stats.firings += 1;
+        if self.tracer.wants(3) {
+            self.tracer.emit(&Event::Firing { production: prod.name.clone(), retract: false, level: p.level, o_support: p.o });
+        }
+        if !out.is_empty() {
+            self.tracer.emit(&Event::Output { text: out });
+        }
+        let mut prod = prod;
+        prod.firings += 1;
+        self.prods[prod_idx] = Some(prod);
+        self.inst_by_token.insert((p.rule, p.token.clone()), key);
+        self.insts.insert(key, Inst { prod: prod_idx, rule: p.rule, token: p.token, level: p.level, prefs: made, o: p.o });
+        key
+    }
+
+    pub(super) fn warn(&mut self, msg: String) {
+        self.tracer.emit(&Event::Warning { message: msg.clone() });
+        if self.warnings.len() < 1000 {
+            self.warnings.push(msg);
+        }
+    }
+
+    pub(super) fn alloc_pref(&mut self, p: Pref) -> PrefId {
+        match self.free_prefs.pop() {
+            Some(i) => {
+                self.prefs[i as usize] = Some(p);
+                PrefId(i)
+            }
+            None => {
+                self.prefs.push(Some(p));
+                PrefId(self.prefs.len() as u32 - 1)
+            }
+        }
+    }
+
+    pub(super) fn free_pref(&mut self, id: PrefId) {
+        if self.prefs[id.0 as usize].take().is_some() {
+            self.free_prefs.push(id.0);
+        }
+    }
+
+    pub(super) fn pref(&self, id: PrefId) -> &Pref {
+        self.prefs[id.0 as usize].as_ref().expect("live preference")
+    }
+
+    pub(super) fn retract_instantiation(&mut self, key: u64) {
+        let Some(inst) = self.insts.remove(&key) else { return };
+        self.inst_by_token.remove(&(inst.rule, inst.token.clone()));
+        if self.tracer.wants(3)
+            && let Some(p) = self.prods[inst.prod].as_ref()
+        {
+            let e = Event::Firing { production: p.name.clone(), retract: true, level: inst.level, o_support: inst.o };
+            self.tracer.emit(&e);
+        }
+        for pid in inst.prefs {
+            let Some(p) = self.prefs[pid.0 as usize].as_ref() else { continue };
+            if p.inst != Some(InstId(key)) {
+                continue;
+            }
+            if p.o_supported && p.in_tm {
+                self.prefs[pid.0 as usize].as_mut().expect("live").inst = None;
+                continue;
+            }
+            if p.in_tm {
+                self.remove_pref_from_tm(pid);
+            }
+            self.free_pref(pid);
+        }
+    }
+
+    pub(super) fn slot_for(&mut self, id: Symbol, attr: Symbol) -> usize {
+        if let Some(&s) = self.slot_index.get(&(id, attr)) {
+            return s;
+        }
+        let context = attr == self.known.operator && self.syms.is_goal(id);
+        self.slots.push(Slot::new(id, attr, context));
+        let s = self.slots.len() - 1;
+        self.slot_index.insert((id, attr), s);
+        s
+    }
+
+    pub(super) fn mark_changed(&mut self, s: usize) {
+        let slot = &mut self.slots[s];
+        slot.changed = true;
+        if !slot.queued {
+            slot.queued = true;
+            self.changed_slots.push(s);
+        }
+        let (context, id) = (slot.context, slot.id);
+        if context {
+            let level = self.level_of(id);
+            self.highest_changed = Some(self.highest_changed.map_or(level, |h| h.min(level)));
+        }
+    }
+
+    pub(super) fn add_pref_to_tm(&mut self, pid: PrefId) -> bool {
+        let p = self.pref(pid).clone();
+        let s = self.slot_for(p.id, p.attr);
+        if p.o_supported && p.level == 1 && p.ty == PrefType::Acceptable && !self.slots[s].context {
+            let dup = self.slots[s].of(PrefType::Acceptable).iter().any(|q| {
+                let q = self.pref(*q);
+                q.value == p.value && q.o_supported && q.level == 1
+            });
+            if dup {
+                return false;
+            }
+        }
+        let list = &self.slots[s].lists[p.ty.index()];
+        let pos = list.iter().position(|q| self.pref(*q).level >= p.level).unwrap_or(list.len());
+        self.slots[s].lists[p.ty.index()].insert(pos, pid);
+        self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = true;
+        self.mark_changed(s);
+        if p.value.is_id() && self.level_of(p.id) != 0 {
+            let li = self.level_of(p.id);
+            let lv = self.level_of(p.value);
+            if lv == 0 || lv > li {
+                self.promote(p.value, li);
+            }
+        }
+        if self.tracer.wants(5) {
+            let e = Event::Preference { add: true, text: self.pref_text(pid), production: self.prod_name(p.production) };
+            self.tracer.emit(&e);
+        }
+        true
+    }
+
+    pub(super) fn prod_name(&self, i: usize) -> String {
+        self.prods.get(i).and_then(|p| p.as_ref()).map(|p| p.name.clone()).unwrap_or_default()
+    }
+
+    pub(super) fn remove_pref_from_tm(&mut self, pid: PrefId) {
+        let p = self.pref(pid).clone();
+        if let Some(&s) = self.slot_index.get(&(p.id, p.attr)) {
+            self.slots[s].lists[p.ty.index()].retain(|q| *q != pid);
+            self.mark_changed(s);
+        }
+        self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = false;
+        if self.tracer.wants(5) {
+            let e = Event::Preference { add: false, text: self.pref_text(pid), production: self.prod_name(p.production) };
+            self.tracer.emit(&e);
+        }
+    }
+
+    /// A preference as Soar prints it: `(S1 ^operator O1 +)`, `(S1 ^operator O1 > O2)`.
+    pub(super) fn pref_text(&self, pid: PrefId) -> String {
+        let p = self.pref(pid);
+        let r = p.referent.map(|r| format!(" {}", self.syms.display(r))).unwrap_or_default();
+        format!(
+            "({} ^{} {} {}{r})",
+            self.syms.display(p.id),
+            self.syms.display(p.attr),
+            self.syms.display(p.value),
+            p.ty.symbol()
+        )
+    }
+
+    /// Assert the preferences of newly fired instantiations (o-rejects first).
+    pub(super) fn assert_new_preferences(&mut self, fired: &[u64]) {
+        for k in fired.iter().rev() {
+            let prefs = self.insts[k].prefs.clone();
+            for pid in prefs.iter().rev() {
+                let p = self.pref(*pid).clone();
+                if p.ty == PrefType::Reject && p.o_supported {
+                    if let Some(&s) = self.slot_index.get(&(p.id, p.attr)) {
+                        let all: Vec<PrefId> = self.slots[s].lists.iter().flatten().copied().collect();
+                        for q in all {
+                            if self.pref(q).value == p.value {
+                                self.remove_pref_from_tm(q);
+                                let qi = self.pref(q).inst;
+                                if qi.is_none() || !qi.is_some_and(|i| self.insts.contains_key(&i.0)) {
+                                    self.free_pref(q);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        for k in fired.iter().rev() {
+            let prefs = self.insts[k].prefs.clone();
+            for pid in prefs.iter().rev() {
+                let Some(p) = self.prefs[pid.0 as usize].as_ref() else { continue };
+                if p.ty == PrefType::Reject && p.o_supported {
+                    continue;
+                }
+                self.add_pref_to_tm(*pid);
+            }
+        }
+    }
+
+    // ----- working-memory phase -----
+
+    pub(super) fn decide_non_context_slots(&mut self) {
+        let changed = std::mem::take(&mut self.changed_slots);
+        for s in changed.into_iter().rev() {
+            self.slots[s].queued = false;
+            if self.slots[s].context {
+                self.sync_acceptable_wmes(s);
+                continue;
+            }
+            self.slots[s].changed = false;
+            let wanted: Vec<Symbol> = non_context_values(&self.slots[s], &self.prefs).iter().map(|p| self.pref(*p).value).collect();
+            let existing = self.slots[s].wmes.clone();
+            for (v, w) in &existing {
+                if !wanted.contains(v) {
+                    self.slots[s].wmes.retain(|(x, _)| x != v);
+                    self.wm_remove(*w);
+                }
+            }
+            let (id, attr) = (self.slots[s].id, self.slots[s].attr);
+            for v in wanted {
+                if !self.slots[s].wmes.iter().any(|(x, _)| *x == v) {
+                    let w = self.wm_add(id, attr, v, false);
+                    self.slots[s].wmes.insert(0, (v, w));
+                }
+            }
+        }
+    }
+
+    pub(super) fn sync_acceptable_wmes(&mut self, s: usize) {
+        let mut wanted: Vec<Symbol> = Vec::new();
+        for t in [PrefType::Require, PrefType::Acceptable] {
+            for p in self.slots[s].of(t) {
+                let v = self.pref(*p).value;
+                if !wanted.contains(&v) {
+                    wanted.push(v);
+                }
+            }
+        }
+        let existing = self.slots[s].acceptable_wmes.clone();
+        for (v, w) in existing {
+            if !wanted.contains(&v) {
+                self.slots[s].acceptable_wmes.retain(|(x, _)| *x != v);
+                // Losing the acceptable preference of the selected operator removes it at once.
+                if self.slots[s].wmes.first().is_some_and(|(x, _)| *x == v) {
+                    let id = self.slots[s].id;
+                    self.remove_operator(s);
+                    if let Some(g) = self.goals.iter().position(|g| g.id == id)
+                        && g + 1 < self.goals.len()
+                    {
+                        self.remove_goals_from(g + 1);
+                    }
+                }
+                self.wm_remove(w);
+            }
+        }
+        let (id, attr) = (self.slots[s].id, self.slots[s].attr);
+        for v in wanted {
+            if !self.slots[s].acceptable_wmes.iter().any(|(x, _)| *x == v) {
+                let w = self.wm_add(id, attr, v, true);
+                self.slots[s].acceptable_wmes.insert(0, (v, w));
+            }
+        }
+    }
+
+    pub(super) fn remove_operator(&mut self, s: usize) {
+        if let Some((_, w)) = self.slots[s].wmes.pop() {
+            self.wm_remove(w);
+        }
+    }
+
+    pub(super) fn working_memory_phase(&mut self) {
+        self.decide_non_context_slots();
+        self.flush_wm();
+    }
+}
+

@@ -1,0 +1,576 @@
+//! The decision cycle over the goal stack: phases, elaboration waves with Soar's
+//! waterfall (the highest active goal first), the decision procedure for each state's
+//! operator slot, impasses and substates, and the consistency check that removes an
+//! operator the preferences no longer support.
+
+use super::agent::{Agent, Goal, Pending, Phase, StopReason};
+use super::exploration::{NumericMode, choose};
+use super::prefs::{ImpasseKind, PrefId, run_semantics};
+use super::production::PrefType;
+use super::rhs::Halt;
+use crate::trace::{Candidate, Event};
+use crate::wm::Symbol;
+use std::time::Instant;
+
+impl Agent {
+    /// Create a state: the top state when `superstate` is `None`, else a substate for an
+    /// impasse of `kind` on `attribute` with the candidate `items`.
+    pub(super) fn create_goal(&mut self, superstate: Option<Symbol>, kind: ImpasseKind, attribute: Option<Symbol>, items: &[PrefId]) {
+        let level = self.goals.len() as u32 + 1;
+        let s = self.new_id('S', level);
+        self.syms.mark(s, true, false);
+        let mut wmes = Vec::new();
+        let ty = self.syms.str("type");
+        let state = self.known.state;
+        wmes.push(self.wm_add(s, ty, state, false));
+        let sup_attr = self.syms.str("superstate");
+        let sup = superstate.unwrap_or(self.known.nil);
+        wmes.push(self.wm_add(s, sup_attr, sup, false));
+        let r = self.new_id('R', level);
+        let a = self.syms.str("reward-link");
+        wmes.push(self.wm_add(s, a, r, false));
+        let e = self.new_id('E', level);
+        let a = self.syms.str("epmem");
+        wmes.push(self.wm_add(s, a, e, false));
+        let c = self.new_id('C', level);
+        let a = self.syms.str("command");
+        wmes.push(self.wm_add(e, a, c, false));
+        let r2 = self.new_id('R', level);
+        let a = self.syms.str("result");
+        wmes.push(self.wm_add(e, a, r2, false));
+        let a = self.syms.str("present-id");
+        wmes.push(self.wm_add(e, a, Symbol::Int(1), false));
+        let l = self.new_id('L', level);
+        let a = self.syms.str("smem");
+        wmes.push(self.wm_add(s, a, l, false));
+        let c2 = self.new_id('C', level);
+        let a = self.syms.str("command");
+        wmes.push(self.wm_add(l, a, c2, false));
+        let r3 = self.new_id('R', level);
+        let a = self.syms.str("result");
+        wmes.push(self.wm_add(l, a, r3, false));
+        if let Some(at) = attribute {
+            let a = self.syms.str("attribute");
+            wmes.push(self.wm_add(s, a, at, false));
+        }
+        if superstate.is_some() {
+            let a = self.syms.str("impasse");
+            let v = self.syms.str(kind.symbol());
+            wmes.push(self.wm_add(s, a, v, false));
+            let a = self.syms.str("choices");
+            let v = self.syms.str(match kind {
+                ImpasseKind::Tie | ImpasseKind::Conflict => "multiple",
+                _ => "none",
+            });
+            wmes.push(self.wm_add(s, a, v, false));
+            let a = self.syms.str("quiescence");
+            let t = self.syms.str("t");
+            wmes.push(self.wm_add(s, a, t, false));
+        }
+        let slot = self.slot_for(s, self.known.operator);
+        self.goals.push(Goal { id: s, level, slot, wmes, impasse: kind, attribute, items: Vec::new(), counts: Vec::new() });
+        if superstate.is_some() {
+            self.update_items(level as usize - 1, items);
+        }
+    }
+
+    /// Keep the `^item`, `^item-count`, `^non-numeric` and `^non-numeric-count` WMEs of
+    /// goal `g` equal to `items`.
+    fn update_items(&mut self, g: usize, items: &[PrefId]) {
+        let s = self.goals[g].id;
+        let values: Vec<Symbol> = items.iter().map(|p| self.pref(*p).value).collect();
+        let old = std::mem::take(&mut self.goals[g].items);
+        let mut keep = Vec::new();
+        for (v, w) in old {
+            if values.contains(&v) { keep.push((v, w)) } else { self.wm_remove(w) }
+        }
+        for w in std::mem::take(&mut self.goals[g].counts) {
+            self.wm_remove(w);
+        }
+        let item = self.syms.str("item");
+        for v in &values {
+            if !keep.iter().any(|(x, _)| x == v) {
+                let w = self.wm_add(s, item, *v, false);
+                keep.push((*v, w));
+            }
+        }
+        self.goals[g].items = keep;
+        let mut counts = Vec::new();
+        if !values.is_empty() {
+            let a = self.syms.str("item-count");
+            counts.push(self.wm_add(s, a, Symbol::Int(values.len() as i64), false));
+        }
+        let slot = self.goals.get(g.wrapping_sub(1)).map(|sup| sup.slot);
+        let non_numeric: Vec<Symbol> = values
+            .iter()
+            .copied()
+            .filter(|v| {
+                slot.is_none_or(|sl| !self.slots[sl].of(PrefType::NumericIndifferent).iter().any(|p| self.pref(*p).value == *v))
+            })
+            .collect();
+        let a = self.syms.str("non-numeric");
+        for v in &non_numeric {
+            counts.push(self.wm_add(s, a, *v, false));
+        }
+        if !non_numeric.is_empty() {
+            let a = self.syms.str("non-numeric-count");
+            counts.push(self.wm_add(s, a, Symbol::Int(non_numeric.len() as i64), false));
+        }
+        self.goals[g].counts = counts;
+    }
+
+    /// Remove the goal at stack index `g` and every goal below it, with the preferences
+    /// their instantiations made.
+    pub(super) fn remove_goals_from(&mut self, g: usize) {
+        while self.goals.len() > g {
+            let goal = self.goals.pop().expect("goal");
+            let slot = goal.slot;
+            self.remove_operator(slot);
+            let level = goal.level;
+            let doomed: Vec<PrefId> = (0..self.prefs.len() as u32)
+                .map(PrefId)
+                .filter(|p| self.prefs[p.0 as usize].as_ref().is_some_and(|x| x.level == level && x.in_tm))
+                .collect();
+            for p in doomed {
+                self.remove_pref_from_tm(p);
+                let inst = self.pref(p).inst;
+                if inst.is_none() {
+                    self.free_pref(p);
+                }
+            }
+            for (_, w) in goal.items {
+                self.wm_remove(w);
+            }
+            for w in goal.counts.into_iter().chain(goal.wmes) {
+                self.wm_remove(w);
+            }
+            // Retractions pending at the removed level become nil-goal retractions.
+            for r in self.retractions.iter_mut() {
+                if r.1 == level {
+                    r.1 = 0;
+                }
+            }
+        }
+        if let Some(h) = self.highest_changed
+            && h as usize > self.goals.len()
+        {
+            self.highest_changed = None;
+        }
+    }
+
+    // ----- the decision procedure -----
+
+    fn slot_decidable(&self, g: usize) -> bool {
+        let s = &self.slots[self.goals[g].slot];
+        s.wmes.is_empty() && s.changed
+    }
+
+    /// Soar's `decide_context_slots`: decide the highest changed slot, or the bottom one.
+    fn decide_context_slots(&mut self) {
+        let mut g = match self.highest_changed {
+            Some(l) if (l as usize) <= self.goals.len() && l >= 1 => l as usize - 1,
+            _ => self.goals.len() - 1,
+        };
+        loop {
+            while !self.slot_decidable(g) && g + 1 < self.goals.len() {
+                g += 1;
+            }
+            if self.decide_slot(g) {
+                break;
+            }
+            if g + 1 >= self.goals.len() {
+                break;
+            }
+        }
+        self.highest_changed = None;
+    }
+
+    /// Decide goal `g`'s operator slot; false if only the items of an existing impasse changed.
+    fn decide_slot(&mut self, g: usize) -> bool {
+        let s = self.goals[g].slot;
+        let (kind, mut cands, sem) = if !self.slot_decidable(g) {
+            (ImpasseKind::NoChange, Vec::new(), None)
+        } else {
+            let sem = run_semantics(&self.slots[s], &self.prefs);
+            self.remove_operator(s);
+            let mut kind = sem.impasse;
+            let mut cands = sem.candidates.clone();
+            if kind == ImpasseKind::None {
+                if cands.is_empty() {
+                    kind = ImpasseKind::NoChange;
+                } else if sem.indifferent && cands.len() > 1 {
+                    let values: Vec<f64> = cands.iter().map(|c| self.numeric_value(s, self.pref(*c).value)).collect();
+                    let pick = choose(&self.settings.exploration, &values, &mut self.rng);
+                    cands = vec![cands[pick]];
+                }
+            }
+            (kind, cands, Some(sem))
+        };
+        self.slots[s].changed = false;
+        let attribute = if kind == ImpasseKind::NoChange {
+            if self.slots[s].wmes.is_empty() { self.known.state } else { self.known.operator }
+        } else {
+            self.known.operator
+        };
+        if attribute == self.known.state {
+            self.remove_operator(s);
+        }
+        if kind == ImpasseKind::None {
+            if g + 1 < self.goals.len() {
+                self.remove_goals_from(g + 1);
+            }
+            let winner = cands[0];
+            let value = self.pref(winner).value;
+            let id = self.goals[g].id;
+            let w = self.wm_add(id, self.known.operator, value, false);
+            self.slots[s].wmes.push((value, w));
+            if self.tracer.wants(1) {
+                let chosen_by = match &sem {
+                    Some(x) if x.indifferent => self.settings.exploration.policy.name().to_owned(),
+                    Some(x) => x.stage.to_owned(),
+                    None => "unique".into(),
+                };
+                let all = sem.as_ref().map(|x| x.candidates.clone()).unwrap_or_default();
+                let candidates = all.iter().map(|c| self.candidate(s, self.pref(*c).value)).collect();
+                let e = Event::Operator {
+                    decision: self.stats.decisions + 1,
+                    level: self.goals[g].level,
+                    id: self.syms.display(value).to_string(),
+                    name: self.operator_name(value),
+                    candidates,
+                    chosen_by,
+                };
+                self.tracer.emit(&e);
+            }
+            return true;
+        }
+        if kind == ImpasseKind::NoChange {
+            cands.clear();
+        }
+        if g + 1 < self.goals.len() {
+            let lower = &self.goals[g + 1];
+            if lower.impasse == kind && lower.attribute == Some(attribute) {
+                self.update_items(g + 1, &cands);
+                return false;
+            }
+            self.remove_goals_from(g + 1);
+        }
+        if self.goals.len() as u32 >= self.settings.max_goal_depth {
+            self.goal_depth_exceeded = true;
+            return true;
+        }
+        let sup = self.goals[g].id;
+        self.create_goal(Some(sup), kind, Some(attribute), &cands);
+        if self.tracer.wants(1) {
+            let sub = self.goals.last().expect("new goal");
+            let what = if kind == ImpasseKind::NoChange {
+                format!("{} no-change", self.syms.display(attribute))
+            } else {
+                format!("{} {}", self.syms.display(attribute), kind.symbol())
+            };
+            let items = cands.iter().map(|c| self.syms.display(self.pref(*c).value).to_string()).collect();
+            let e = Event::Substate {
+                decision: self.stats.decisions + 1,
+                level: self.goals[g].level,
+                id: self.syms.display(sub.id).to_string(),
+                impasse: what,
+                items,
+            };
+            self.tracer.emit(&e);
+        }
+        true
+    }
+
+    fn numeric_value(&self, s: usize, v: Symbol) -> f64 {
+        let vals: Vec<f64> = self.slots[s]
+            .of(PrefType::NumericIndifferent)
+            .iter()
+            .map(|p| self.pref(*p))
+            .filter(|p| p.value == v)
+            .filter_map(|p| p.referent.and_then(|r| r.as_f64()))
+            .collect();
+        if vals.is_empty() {
+            return 0.0;
+        }
+        match self.settings.exploration.mode {
+            NumericMode::Sum => vals.iter().sum(),
+            NumericMode::Avg => vals.iter().sum::<f64>() / vals.len() as f64,
+        }
+    }
+
+    fn candidate(&self, s: usize, v: Symbol) -> Candidate {
+        let slot = &self.slots[s];
+        let mut preferences = Vec::new();
+        let mut numeric = None;
+        for list in &slot.lists {
+            for p in list {
+                let p = self.pref(*p);
+                if p.value != v {
+                    continue;
+                }
+                let r = p.referent.map(|r| format!(" {}", self.syms.display(r))).unwrap_or_default();
+                preferences.push(format!("{}{r}", p.ty.symbol()));
+                if p.ty == PrefType::NumericIndifferent {
+                    numeric = Some(self.numeric_value(s, v));
+                }
+            }
+        }
+        Candidate { id: self.syms.display(v).to_string(), name: self.operator_name(v), preferences, numeric }
+    }
+
+    /// The `^name` of an operator, if it has one.
+    pub fn operator_name(&self, op: Symbol) -> Option<String> {
+        let s = *self.slot_index.get(&(op, self.known.name))?;
+        self.slots[s].wmes.first().map(|(v, _)| self.syms.to_text(*v))
+    }
+
+    // ----- consistency -----
+
+    /// Whether goal `g`'s current decision still follows from its preferences.
+    fn consistent(&self, g: usize) -> bool {
+        let s = self.goals[g].slot;
+        let op = self.slots[s].wmes.first().map(|(v, _)| *v);
+        let mut current = if g + 1 < self.goals.len() { self.goals[g + 1].impasse } else { ImpasseKind::None };
+        if op.is_some() && current == ImpasseKind::NoChange {
+            current = ImpasseKind::None;
+        }
+        let sem = run_semantics(&self.slots[s], &self.prefs);
+        if sem.impasse != current {
+            return false;
+        }
+        match sem.impasse {
+            ImpasseKind::None => match op {
+                Some(v) => sem.candidates.iter().any(|c| self.pref(*c).value == v),
+                None => g + 1 >= self.goals.len(),
+            },
+            _ => true,
+        }
+    }
+
+    /// Soar's `check_context_slot_decisions` through goal level `level`; false if a decision was removed.
+    fn check_consistency(&mut self, level: u32) -> bool {
+        let Some(h) = self.highest_changed else { return true };
+        let mut g = h as usize - 1;
+        while g < self.goals.len() && self.goals[g].level <= level {
+            let s = self.goals[g].slot;
+            if (g + 1 < self.goals.len() || !self.slots[s].wmes.is_empty()) && self.slots[s].changed && !self.consistent(g) {
+                self.remove_operator(s);
+                if g + 1 < self.goals.len() {
+                    self.remove_goals_from(g + 1);
+                }
+                self.flush_wm();
+                return false;
+            }
+            g += 1;
+        }
+        true
+    }
+
+    // ----- elaboration -----
+
+    fn i_activity(&self, level: u32) -> bool {
+        self.pending.iter().any(|p| !p.o && p.level == level) || self.retractions.iter().any(|r| r.1 == level)
+    }
+
+    fn activity(&self, level: u32, apply: bool) -> bool {
+        self.i_activity(level) || (apply && self.pending.iter().any(|p| p.o && p.level == level))
+    }
+
+    fn highest_active(&self, from: usize, apply: bool) -> Option<usize> {
+        (from..self.goals.len()).find(|g| self.activity(self.goals[*g].level, apply))
+    }
+
+    /// One preference phase (Soar's `do_preference_phase`) starting at goal `active`.
+    fn preference_phase(&mut self, active: usize, pe: bool, apply: bool) {
+        let highest = active;
+        let highest_level = self.goals[highest].level;
+        let mut next_change_level = highest_level;
+        let mut g = active;
+        loop {
+            let change_level = next_change_level;
+            let level = self.goals[g].level;
+            let mut fired = Vec::new();
+            let mut any = false;
+            let mut i = self.pending.len();
+            while i > 0 {
+                i -= 1;
+                let p = &self.pending[i];
+                if p.level != level || p.o != pe {
+                    continue;
+                }
+                any = true;
+                if g == highest || self.may_fire_below(p, change_level) {
+                    let p: Pending = self.pending.remove(i);
+                    fired.push(self.fire(p));
+                }
+            }
+            if any && level > next_change_level {
+                next_change_level = level;
+            }
+            self.assert_new_preferences(&fired);
+            if g + 1 >= self.goals.len() {
+                break;
+            }
+            match self.highest_active(g + 1, apply) {
+                Some(x) => g = x,
+                None => break,
+            }
+        }
+        // Retractions at the highest active goal, then those whose goal is gone.
+        let mut i = self.retractions.len();
+        while i > 0 {
+            i -= 1;
+            if self.retractions[i].1 == highest_level || self.retractions[i].1 == 0 {
+                let (k, _) = self.retractions.remove(i);
+                self.retract_instantiation(k);
+            }
+        }
+    }
+
+    /// The new waterfall: below the highest active goal, an instantiation fires only if
+    /// it changes nothing at or above the change level.
+    fn may_fire_below(&self, p: &Pending, change_level: u32) -> bool {
+        let Some(prod) = self.prods[self.by_rule[&p.rule]].as_ref() else { return false };
+        let ctx = crate::rete::Ctx::new(&self.wm, &self.syms);
+        let b = crate::rete::bindings(&prod.lhs, &crate::rete::Token { wmes: p.token.clone() }, &ctx);
+        for a in &prod.actions {
+            if let super::production::Action::Make { id: super::production::RhsValue::Var(v), .. } = a
+                && let Some(Some(s)) = b.get(*v as usize)
+                && self.level_of(*s) <= change_level
+            {
+                return false;
+            }
+        }
+        true
+    }
+
+    fn elaborate(&mut self, apply: bool) {
+        self.e_cycles_this_phase = 0;
+        let mut previous: Option<usize> = None;
+        let mut firing_pe = false;
+        loop {
+            let any = (0..self.goals.len()).any(|g| self.activity(self.goals[g].level, apply))
+                || self.retractions.iter().any(|r| r.1 == 0);
+            if !any {
+                let bottom = self.goals.len() - 1;
+                if !firing_pe && !self.i_activity(self.goals[bottom].level) {
+                    self.check_consistency(self.goals[bottom].level);
+                }
+                return;
+            }
+            if self.e_cycles_this_phase >= self.settings.max_elaborations {
+                let m = format!("max-elaborations ({}) reached in the {} phase", self.settings.max_elaborations, if apply { "apply" } else { "propose" });
+                self.warn(m);
+                return;
+            }
+            let Some(active) = self.highest_active(0, apply) else {
+                // Only retractions whose goal is gone.
+                self.retractions.retain(|r| r.1 != 0);
+                continue;
+            };
+            let level = self.goals[active].level;
+            if let Some(prev) = previous {
+                let prev_level = self.goals.get(prev).map(|g| g.level).unwrap_or(level);
+                if level != prev_level {
+                    let check_at = if level > prev_level { prev_level } else { level };
+                    if !self.check_consistency(check_at) {
+                        return;
+                    }
+                } else if apply && !firing_pe && !self.i_activity(level) && !self.check_consistency(level) {
+                    return;
+                }
+            }
+            let Some(active) = self.highest_active(0, apply) else { continue };
+            firing_pe = apply && !self.i_activity(self.goals[active].level);
+            self.preference_phase(active, firing_pe, apply);
+            self.working_memory_phase();
+            self.stats.elaboration_cycles += 1;
+            if firing_pe {
+                self.stats.pe_cycles += 1;
+            }
+            self.e_cycles_this_phase += 1;
+            previous = Some(active);
+            if self.halt.is_some() {
+                return;
+            }
+        }
+    }
+
+    fn emit_phase(&mut self, p: Phase) {
+        if self.tracer.wants(2) {
+            let e = Event::Phase { phase: p.name(), decision: self.stats.decisions + 1 };
+            self.tracer.emit(&e);
+        }
+    }
+
+    /// Run one phase.
+    pub fn step_phase(&mut self) {
+        let start = Instant::now();
+        let p = self.phase;
+        self.emit_phase(p);
+        match p {
+            Phase::Input => self.phase = Phase::Propose,
+            Phase::Propose => {
+                self.elaborate(false);
+                self.phase = Phase::Decide;
+            }
+            Phase::Decide => {
+                self.decide_context_slots();
+                self.flush_wm();
+                self.decide_non_context_slots();
+                self.flush_wm();
+                self.phase = Phase::Apply;
+            }
+            Phase::Apply => {
+                self.elaborate(true);
+                self.phase = Phase::Output;
+            }
+            Phase::Output => {
+                self.stats.decisions += 1;
+                self.phase = Phase::Input;
+            }
+        }
+        self.stats.kernel_time += start.elapsed();
+    }
+
+    /// Run whole decision cycles until a stop, or `n` decisions (stopping after the
+    /// `stop-phase`, as Soar's `run N` does).
+    pub fn run(&mut self, n: Option<u64>) -> StopReason {
+        let start = self.stats.decisions;
+        loop {
+            if let Some(h) = self.halt {
+                return match h {
+                    Halt::Halted => StopReason::Halted,
+                    Halt::Succeeded => StopReason::Succeeded,
+                    Halt::Failed => StopReason::Failed,
+                    Halt::Interrupted => {
+                        self.halt = None;
+                        StopReason::Interrupted
+                    }
+                };
+            }
+            if self.goal_depth_exceeded {
+                return StopReason::GoalDepthExceeded;
+            }
+            if let Some(n) = n
+                && self.stats.decisions - start >= n
+                && self.phase_after(self.settings.stop_phase)
+            {
+                return StopReason::DecisionLimit;
+            }
+            self.step_phase();
+        }
+    }
+
+    /// Whether the cycle is just past `p` (the phase after it is next).
+    fn phase_after(&self, p: Phase) -> bool {
+        let next = match p {
+            Phase::Input => Phase::Propose,
+            Phase::Propose => Phase::Decide,
+            Phase::Decide => Phase::Apply,
+            Phase::Apply => Phase::Output,
+            Phase::Output => Phase::Input,
+        };
+        self.phase == next
+    }
+}

@@ -1,0 +1,283 @@
+//! Preference memory: preferences, slots, and Soar's preference semantics for one slot.
+//!
+//! Preferences of one type in a slot are kept in Soar's order (by goal level of the
+//! instantiation that made them, newest first within a level), because the order of
+//! candidates — and so which operator `--first` picks, and the order of `^item`s —
+//! follows from it.
+
+use super::production::PrefType;
+use crate::wm::{Symbol, WmeId};
+
+/// A preference's handle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct PrefId(pub u32);
+
+/// An instantiation's handle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct InstId(pub u64);
+
+/// A preference `(id ^attr value type [referent])`.
+#[derive(Clone, Debug)]
+pub struct Pref {
+    /// Its type.
+    pub ty: PrefType,
+    /// Identifier.
+    pub id: Symbol,
+    /// Attribute.
+    pub attr: Symbol,
+    /// Value.
+    pub value: Symbol,
+    /// Referent of binary preferences.
+    pub referent: Option<Symbol>,
+    /// o-supported: survives its instantiation's retraction.
+    pub o_supported: bool,
+    /// The instantiation that made it (gone for o-supported ones whose instantiation retracted).
+    pub inst: Option<InstId>,
+    /// Goal level of that instantiation.
+    pub level: u32,
+    /// Index of the production that made it.
+    pub production: usize,
+    /// Whether it is in preference memory.
+    pub in_tm: bool,
+}
+
+/// All preferences and WMEs for one `(id ^attr)`.
+#[derive(Clone, Debug)]
+pub struct Slot {
+    /// Identifier.
+    pub id: Symbol,
+    /// Attribute.
+    pub attr: Symbol,
+    /// A goal's `^operator` slot, decided by the decision phase.
+    pub context: bool,
+    /// Preferences by type, in Soar's order.
+    pub lists: [Vec<PrefId>; PrefType::COUNT],
+    /// The WMEs of the slot: for a context slot, the selected operator (at most one).
+    pub wmes: Vec<(Symbol, WmeId)>,
+    /// For a context slot, the acceptable-preference WMEs (`^operator O1 +`).
+    pub acceptable_wmes: Vec<(Symbol, WmeId)>,
+    /// Preferences changed since the slot was last decided.
+    pub changed: bool,
+    /// Queued in the agent's list of changed slots.
+    pub queued: bool,
+}
+
+impl Slot {
+    /// An empty slot.
+    pub fn new(id: Symbol, attr: Symbol, context: bool) -> Slot {
+        Slot {
+            id,
+            attr,
+            context,
+            lists: Default::default(),
+            wmes: Vec::new(),
+            acceptable_wmes: Vec::new(),
+            changed: false,
+            queued: false,
+        }
+    }
+
+    /// Whether the slot holds no preference at all.
+    pub fn is_empty(&self) -> bool {
+        self.lists.iter().all(|l| l.is_empty())
+    }
+
+    /// The preferences of one type.
+    pub fn of(&self, t: PrefType) -> &[PrefId] {
+        &self.lists[t.index()]
+    }
+}
+
+/// The outcome of preference semantics on a slot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ImpasseKind {
+    /// No impasse.
+    None,
+    /// Several candidates not all indifferent.
+    Tie,
+    /// Better/worse preferences leave no candidate.
+    Conflict,
+    /// Two requires, or a require and a prohibit.
+    ConstraintFailure,
+    /// No change (operator no-change or state no-change).
+    NoChange,
+}
+
+impl ImpasseKind {
+    /// The symbol on `^impasse`.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            ImpasseKind::None => "none",
+            ImpasseKind::Tie => "tie",
+            ImpasseKind::Conflict => "conflict",
+            ImpasseKind::ConstraintFailure => "constraint-failure",
+            ImpasseKind::NoChange => "no-change",
+        }
+    }
+}
+
+/// The result of preference semantics: the impasse (or none) and the candidates, in
+/// Soar's order. With no impasse and several candidates, all are mutually indifferent and
+/// the exploration policy picks one (`indifferent` is then true).
+pub struct Semantics {
+    /// The impasse kind.
+    pub impasse: ImpasseKind,
+    /// The candidates (winners, or the items of the impasse).
+    pub candidates: Vec<PrefId>,
+    /// The candidates are indifferent: the exploration policy chooses.
+    pub indifferent: bool,
+    /// Some candidate has a numeric-indifferent preference.
+    pub numeric: bool,
+    /// How the survivor was found, for traces.
+    pub stage: &'static str,
+}
+
+/// Soar's preference semantics for a context slot (`run_preference_semantics`).
+pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
+    let p = |id: &PrefId| prefs[id.0 as usize].as_ref().expect("live preference");
+    let done = |c: Vec<PrefId>, stage| Semantics {
+        impasse: ImpasseKind::None,
+        candidates: c,
+        indifferent: false,
+        numeric: false,
+        stage,
+    };
+    if slot.is_empty() {
+        return done(vec![], "none");
+    }
+    // Requires.
+    let requires = slot.of(PrefType::Require);
+    if !requires.is_empty() {
+        let mut cands: Vec<PrefId> = Vec::new();
+        for r in requires {
+            if !cands.iter().any(|c| p(c).value == p(r).value) {
+                cands.insert(0, *r);
+            }
+        }
+        if cands.len() > 1 {
+            return Semantics { impasse: ImpasseKind::ConstraintFailure, ..done(cands, "require") };
+        }
+        let v = p(&cands[0]).value;
+        if slot.of(PrefType::Prohibit).iter().any(|x| p(x).value == v) {
+            return Semantics { impasse: ImpasseKind::ConstraintFailure, ..done(cands, "require") };
+        }
+        return done(cands, "require");
+    }
+    // Acceptables minus prohibits and rejects.
+    let excluded = |v: Symbol| {
+        slot.of(PrefType::Prohibit).iter().chain(slot.of(PrefType::Reject)).any(|x| p(x).value == v)
+    };
+    let mut cands: Vec<PrefId> = Vec::new();
+    for a in slot.of(PrefType::Acceptable) {
+        let v = p(a).value;
+        if !excluded(v) && !cands.iter().any(|c| p(c).value == v) {
+            cands.insert(0, *a);
+        }
+    }
+    if cands.len() <= 1 {
+        return done(cands, "unique");
+    }
+    // Better / worse.
+    let better = slot.of(PrefType::Better);
+    let worse = slot.of(PrefType::Worse);
+    if !better.is_empty() || !worse.is_empty() {
+        let values: Vec<Symbol> = cands.iter().map(|c| p(c).value).collect();
+        let is_cand = |v: Symbol| values.contains(&v);
+        let mut conflicted: Vec<Symbol> = Vec::new();
+        for b in better {
+            let (j, k) = (p(b).value, p(b).referent.expect("binary"));
+            if j != k && is_cand(j) && is_cand(k) && !conflicted.contains(&k) {
+                conflicted.push(k);
+            }
+        }
+        for w in worse {
+            let (j, k) = (p(w).value, p(w).referent.expect("binary"));
+            if j != k && is_cand(j) && is_cand(k) && !conflicted.contains(&j) {
+                conflicted.push(j);
+            }
+        }
+        if values.iter().all(|v| conflicted.contains(v)) {
+            return Semantics { impasse: ImpasseKind::Conflict, ..done(cands, "better/worse") };
+        }
+        cands.retain(|c| !conflicted.contains(&p(c).value));
+        if cands.len() <= 1 {
+            return done(cands, "better/worse");
+        }
+    }
+    // Best.
+    let best = slot.of(PrefType::Best);
+    if !best.is_empty() {
+        let bests: Vec<PrefId> =
+            cands.iter().copied().filter(|c| best.iter().any(|b| p(b).value == p(c).value)).collect();
+        if !bests.is_empty() {
+            cands = bests;
+        }
+        if cands.len() <= 1 {
+            return done(cands, "best");
+        }
+    }
+    // Worst.
+    let worst = slot.of(PrefType::Worst);
+    if !worst.is_empty() {
+        let rest: Vec<PrefId> =
+            cands.iter().copied().filter(|c| !worst.iter().any(|b| p(b).value == p(c).value)).collect();
+        if !rest.is_empty() {
+            cands = rest;
+        }
+        if cands.len() <= 1 {
+            return done(cands, "worst");
+        }
+    }
+    // Indifference.
+    let unary = |v: Symbol| slot.of(PrefType::UnaryIndifferent).iter().any(|x| p(x).value == v);
+    let numeric = |v: Symbol| slot.of(PrefType::NumericIndifferent).iter().any(|x| p(x).value == v);
+    let binary = |a: Symbol, b: Symbol| {
+        slot.of(PrefType::BinaryIndifferent).iter().any(|x| {
+            let (v, r) = (p(x).value, p(x).referent.expect("binary"));
+            (v == a && r == b) || (v == b && r == a)
+        })
+    };
+    let mut some_numeric = false;
+    let mut all_indifferent = true;
+    for c in &cands {
+        let v = p(c).value;
+        if unary(v) {
+            continue;
+        }
+        if numeric(v) {
+            some_numeric = true;
+            continue;
+        }
+        if !cands.iter().all(|o| o == c || binary(v, p(o).value)) {
+            all_indifferent = false;
+            break;
+        }
+    }
+    if all_indifferent {
+        return Semantics {
+            impasse: ImpasseKind::None,
+            candidates: cands,
+            indifferent: true,
+            numeric: some_numeric,
+            stage: "indifferent",
+        };
+    }
+    Semantics { impasse: ImpasseKind::Tie, ..done(cands, "tie") }
+}
+
+/// Non-context slots: every acceptable value that is not rejected, in Soar's order.
+pub fn non_context_values(slot: &Slot, prefs: &[Option<Pref>]) -> Vec<PrefId> {
+    let p = |id: &PrefId| prefs[id.0 as usize].as_ref().expect("live preference");
+    let mut out: Vec<PrefId> = Vec::new();
+    for a in slot.of(PrefType::Acceptable) {
+        let v = p(a).value;
+        if slot.of(PrefType::Reject).iter().any(|r| p(r).value == v) {
+            continue;
+        }
+        if !out.iter().any(|c| p(c).value == v) {
+            out.insert(0, *a);
+        }
+    }
+    out
+}

@@ -1,0 +1,264 @@
+//! Right-hand-side functions: `write`, arithmetic, `concat`, `halt`, `succeeded`, ...
+//!
+//! Every function takes evaluated arguments and returns a symbol or nothing; a bad
+//! argument is an error string the kernel reports as a warning, skipping the action (as
+//! Soar does), never a panic.
+
+use crate::wm::{Symbol, Symbols, format_float};
+use rand::RngExt;
+use rand::rngs::ChaCha8Rng;
+
+/// How a right-hand side asked the run to stop.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Halt {
+    /// `(halt)`
+    Halted,
+    /// `(interrupt)`
+    Interrupted,
+    /// `(succeeded)`: Soar's test harness, passed.
+    Succeeded,
+    /// `(failed)`: Soar's test harness, failed.
+    Failed,
+}
+
+/// What a function may touch.
+pub struct FnCtx<'a> {
+    /// The symbol table.
+    pub syms: &'a mut Symbols,
+    /// The agent's seeded generator.
+    pub rng: &'a mut ChaCha8Rng,
+    /// Text written by `(write)`.
+    pub out: &'a mut String,
+    /// Set by `(halt)` and friends.
+    pub halt: &'a mut Option<Halt>,
+    /// Counter for `(make-constant-symbol)`.
+    pub gensym: &'a mut u64,
+    /// The current decision count (for `(dc)` and `(timestamp)`).
+    pub decisions: u64,
+}
+
+fn num(s: Symbol, f: &str) -> Result<f64, String> {
+    s.as_f64().ok_or_else(|| format!("({f}) needs numbers"))
+}
+
+fn int(s: Symbol, f: &str) -> Result<i64, String> {
+    match s {
+        Symbol::Int(i) => Ok(i),
+        _ => Err(format!("({f}) needs integers")),
+    }
+}
+
+fn arith(name: &str, args: &[Symbol]) -> Result<Symbol, String> {
+    let all_int = args.iter().all(|a| matches!(a, Symbol::Int(_)));
+    if args.iter().any(|a| a.as_f64().is_none()) {
+        return Err(format!("({name}) needs numbers"));
+    }
+    if all_int && name != "/" {
+        let ints: Vec<i64> = args.iter().map(|a| if let Symbol::Int(i) = a { *i } else { 0 }).collect();
+        let r = match name {
+            "+" => ints.iter().fold(0i64, |a, b| a.wrapping_add(*b)),
+            "*" => ints.iter().fold(1i64, |a, b| a.wrapping_mul(*b)),
+            "-" => match ints.as_slice() {
+                [] => return Err("(-) needs an argument".into()),
+                [x] => -x,
+                [x, rest @ ..] => rest.iter().fold(*x, |a, b| a.wrapping_sub(*b)),
+            },
+            _ => unreachable!(),
+        };
+        return Ok(Symbol::Int(r));
+    }
+    let fs: Vec<f64> = args.iter().filter_map(|a| a.as_f64()).collect();
+    let r = match name {
+        "+" => fs.iter().sum(),
+        "*" => fs.iter().product(),
+        "-" => match fs.as_slice() {
+            [] => return Err("(-) needs an argument".into()),
+            [x] => -x,
+            [x, rest @ ..] => rest.iter().fold(*x, |a, b| a - b),
+        },
+        "/" => match fs.as_slice() {
+            [] => return Err("(/) needs an argument".into()),
+            [x] => {
+                if *x == 0.0 {
+                    return Err("(/) divides by zero".into());
+                }
+                1.0 / x
+            }
+            [x, rest @ ..] => {
+                if rest.contains(&0.0) {
+                    return Err("(/) divides by zero".into());
+                }
+                rest.iter().fold(*x, |a, b| a / b)
+            }
+        },
+        _ => unreachable!(),
+    };
+    Ok(Symbol::float(r))
+}
+
+/// Whether `name` is a function this kernel implements.
+pub fn is_known(name: &str) -> bool {
+    KNOWN.contains(&name)
+}
+
+/// The functions this kernel implements.
+pub const KNOWN: &[&str] = &[
+    "write", "crlf", "halt", "interrupt", "succeeded", "failed", "+", "-", "*", "/", "div", "mod",
+    "abs", "int", "float", "string", "concat", "make-constant-symbol", "timestamp", "rand-int",
+    "rand-float", "ifeq", "strlen", "trim", "dont-learn", "force-learn", "dc", "min", "max",
+    "sqrt", "sin", "cos", "atan2", "capitalize-symbol", "log", "trace", "exec", "cmd",
+];
+
+/// Call function `name` on evaluated arguments.
+pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol>, String> {
+    let text = |cx: &FnCtx, s: Symbol| cx.syms.to_text(s);
+    let one = |f: &str| -> Result<Symbol, String> {
+        args.first().copied().ok_or_else(|| format!("({f}) needs an argument"))
+    };
+    let r = match name {
+        "write" | "log" | "trace" => {
+            for a in args {
+                let t = text(cx, *a);
+                cx.out.push_str(&t);
+            }
+            return Ok(None);
+        }
+        "crlf" => cx.syms.str("\n"),
+        "halt" => {
+            *cx.halt = Some(Halt::Halted);
+            return Ok(None);
+        }
+        "interrupt" => {
+            *cx.halt = Some(Halt::Interrupted);
+            return Ok(None);
+        }
+        "succeeded" => {
+            *cx.halt = Some(Halt::Succeeded);
+            return Ok(None);
+        }
+        "failed" => {
+            *cx.halt = Some(Halt::Failed);
+            return Ok(None);
+        }
+        "+" | "-" | "*" | "/" => arith(name, args)?,
+        "div" | "mod" => {
+            let [a, b] = args else { return Err(format!("({name}) needs two integers")) };
+            let (a, b) = (int(*a, name)?, int(*b, name)?);
+            if b == 0 {
+                return Err(format!("({name}) divides by zero"));
+            }
+            Symbol::Int(if name == "div" { a.wrapping_div(b) } else { a.wrapping_rem(b) })
+        }
+        "abs" => match one(name)? {
+            Symbol::Int(i) => Symbol::Int(i.wrapping_abs()),
+            s => Symbol::float(num(s, name)?.abs()),
+        },
+        "min" | "max" => {
+            if args.is_empty() {
+                return Err(format!("({name}) needs arguments"));
+            }
+            let mut best = args[0];
+            for a in &args[1..] {
+                let (x, y) = (num(*a, name)?, num(best, name)?);
+                if (name == "min" && x < y) || (name == "max" && x > y) {
+                    best = *a;
+                }
+            }
+            num(best, name)?;
+            best
+        }
+        "sqrt" | "sin" | "cos" => {
+            let x = num(one(name)?, name)?;
+            Symbol::float(match name {
+                "sqrt" => x.sqrt(),
+                "sin" => x.sin(),
+                _ => x.cos(),
+            })
+        }
+        "atan2" => {
+            let [a, b] = args else { return Err("(atan2) needs two numbers".into()) };
+            Symbol::float(num(*a, name)?.atan2(num(*b, name)?))
+        }
+        "int" => match one(name)? {
+            Symbol::Int(i) => Symbol::Int(i),
+            Symbol::Float(f) => Symbol::Int(f.get().trunc() as i64),
+            s => {
+                let t = text(cx, s);
+                match t.trim().parse::<f64>() {
+                    Ok(x) => Symbol::Int(x.trunc() as i64),
+                    Err(_) => return Err(format!("(int) cannot convert {t}")),
+                }
+            }
+        },
+        "float" => match one(name)? {
+            Symbol::Int(i) => Symbol::float(i as f64),
+            Symbol::Float(f) => Symbol::Float(f),
+            s => {
+                let t = text(cx, s);
+                match t.trim().parse::<f64>() {
+                    Ok(x) => Symbol::float(x),
+                    Err(_) => return Err(format!("(float) cannot convert {t}")),
+                }
+            }
+        },
+        "string" => {
+            let s = one(name)?;
+            let t = match s {
+                Symbol::Float(f) => format_float(f.get()),
+                _ => text(cx, s),
+            };
+            cx.syms.str(&t)
+        }
+        "concat" => {
+            let t: String = args.iter().map(|a| text(cx, *a)).collect();
+            cx.syms.str(&t)
+        }
+        "capitalize-symbol" => {
+            let t = text(cx, one(name)?);
+            let mut c = t.chars();
+            let up: String = c.next().map(|f| f.to_uppercase().chain(c).collect()).unwrap_or_default();
+            cx.syms.str(&up)
+        }
+        "make-constant-symbol" => {
+            let prefix: String =
+                if args.is_empty() { "constant".into() } else { args.iter().map(|a| text(cx, *a)).collect() };
+            loop {
+                *cx.gensym += 1;
+                let cand = format!("{prefix}{}", cx.gensym);
+                if cx.syms.find_str(&cand).is_none() {
+                    break cx.syms.str(&cand);
+                }
+            }
+        }
+        "timestamp" | "dc" => Symbol::Int(cx.decisions as i64),
+        "rand-int" => {
+            let hi = match args.first() {
+                Some(a) => int(*a, name)?,
+                None => i64::MAX,
+            };
+            if hi < 0 {
+                Symbol::Int(-cx.rng.random_range(0..=-hi))
+            } else {
+                Symbol::Int(cx.rng.random_range(0..=hi))
+            }
+        }
+        "rand-float" => Symbol::float(cx.rng.random::<f64>()),
+        "ifeq" => {
+            let [a, b, t, f] = args else { return Err("(ifeq) needs four arguments".into()) };
+            if a == b { *t } else { *f }
+        }
+        "strlen" => {
+            let t = text(cx, one(name)?);
+            Symbol::Int(t.chars().count() as i64)
+        }
+        "trim" => {
+            let t = text(cx, one(name)?);
+            cx.syms.str(t.trim())
+        }
+        "dont-learn" | "force-learn" => return Ok(None),
+        "exec" | "cmd" => return Err(format!("({name}) is not available: cognicell runs no external commands")),
+        _ => return Err(format!("unknown right-hand-side function ({name})")),
+    };
+    Ok(Some(r))
+}
