@@ -12,6 +12,7 @@
 mod agent;
 mod cycle;
 pub mod exploration;
+pub mod load;
 pub mod prefs;
 pub mod production;
 pub mod rhs;

@@ -99,36 +99,52 @@ pub fn all_matches(rule: &Rule, ctx: &Ctx) -> Vec<Box<[WmeId]>> {
     let mut out = Vec::new();
     let mut b = vec![None; rule.nvars as usize];
     let pos: Vec<&Pattern> = rule.positives().collect();
-    let mut chosen = Vec::new();
-    search(rule, &pos, 0, &wmes, ctx.syms, &mut b, &mut chosen, &mut out);
+    let mut chosen = vec![None; pos.len()];
+    search(rule, &pos, &wmes, ctx.syms, &mut b, &mut chosen, &mut out);
     out
 }
 
-#[allow(clippy::too_many_arguments)]
+/// How many of a pattern's equality-tested variables are bound: the search takes the most
+/// constrained pattern next, so that it joins through bound identifiers instead of
+/// enumerating cross products (the order changes nothing but speed).
+fn bound_count(p: &Pattern, b: &[Option<Symbol>]) -> usize {
+    let mut n = 0;
+    for (i, f) in p.fields().iter().enumerate() {
+        for t in f.iter() {
+            match t {
+                Test::Eq(Operand::Var(v)) if b[*v as usize].is_some() => n += if i == 0 { 4 } else { 2 },
+                Test::Eq(Operand::Const(_)) => n += 1,
+                _ => {}
+            }
+        }
+    }
+    n
+}
+
 fn search(
     rule: &Rule,
     pos: &[&Pattern],
-    i: usize,
     wmes: &[(WmeId, Wme)],
     syms: &Symbols,
     b: &mut Vec<Option<Symbol>>,
-    chosen: &mut Vec<WmeId>,
+    chosen: &mut Vec<Option<WmeId>>,
     out: &mut Vec<Box<[WmeId]>>,
 ) {
-    if i == pos.len() {
+    let next = (0..pos.len()).filter(|i| chosen[*i].is_none()).max_by_key(|i| (bound_count(pos[*i], b), usize::MAX - i));
+    let Some(i) = next else {
         if pos.iter().all(|p| rels_hold(p, b, syms))
             && rule.conds.iter().all(|c| negation_holds(c, wmes, syms, b))
         {
-            out.push(chosen.clone().into_boxed_slice());
+            out.push(chosen.iter().map(|w| w.expect("assigned")).collect());
         }
         return;
-    }
+    };
     for (wid, w) in wmes {
         let saved = b.clone();
         if unify(pos[i], w, syms, b) {
-            chosen.push(*wid);
-            search(rule, pos, i + 1, wmes, syms, b, chosen, out);
-            chosen.pop();
+            chosen[i] = Some(*wid);
+            search(rule, pos, wmes, syms, b, chosen, out);
+            chosen[i] = None;
         }
         *b = saved;
     }
