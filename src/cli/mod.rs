@@ -2,6 +2,8 @@
 //! own file and is a call into the library; this file only parses arguments and maps errors to
 //! exit codes (0 success, 1 runtime failure, 2 bad usage or input).
 
+pub mod check;
+
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -19,6 +21,8 @@ pub struct Cli {
 pub enum Command {
     /// Print the version and the built-in knowledge levels.
     Version,
+    /// Check rule files: parse, follow `source`, expand `gp`, make Soar's pre-load checks.
+    Check(check::CheckArgs),
 }
 
 /// Parse the process arguments, run the command and return its exit code.
@@ -36,5 +40,6 @@ pub fn main() -> ExitCode {
             println!("cognicell {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Check(args) => check::run(&args),
     }
 }

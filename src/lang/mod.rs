@@ -24,12 +24,16 @@
 //! directives and diagnostics, and the kernel decides what they mean at run time.
 
 pub mod ast;
+pub mod check;
 pub mod diagnostic;
+pub mod directive;
 mod expect;
 pub mod functions;
 mod gp;
+pub mod load;
 pub mod parser;
-mod prescan;
+pub(crate) mod prescan;
+pub mod print;
 mod remap;
 mod split;
 
