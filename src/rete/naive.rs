@@ -104,9 +104,9 @@ pub fn all_matches(rule: &Rule, ctx: &Ctx) -> Vec<Box<[WmeId]>> {
     out
 }
 
-/// How many of a pattern's equality-tested variables are bound: the search takes the most
-/// constrained pattern next, so that it joins through bound identifiers instead of
-/// enumerating cross products (the order changes nothing but speed).
+/// How many of a pattern's equality-tested fields are already bound: the search takes
+/// the most constrained pattern next, so that it joins through bound identifiers instead
+/// of enumerating cross products. The order changes nothing but speed.
 fn bound_count(p: &Pattern, b: &[Option<Symbol>]) -> usize {
     let mut n = 0;
     for (i, f) in p.fields().iter().enumerate() {
@@ -127,22 +127,23 @@ fn search(
     wmes: &[(WmeId, Wme)],
     syms: &Symbols,
     b: &mut Vec<Option<Symbol>>,
-    chosen: &mut Vec<Option<WmeId>>,
+    chosen: &mut Vec<Option<usize>>,
     out: &mut Vec<Box<[WmeId]>>,
 ) {
-    let next = (0..pos.len()).filter(|i| chosen[*i].is_none()).max_by_key(|i| (bound_count(pos[*i], b), usize::MAX - i));
+    let next = (0..pos.len())
+        .filter(|i| chosen[*i].is_none())
+        .max_by_key(|i| (bound_count(pos[*i], b), usize::MAX - i));
     let Some(i) = next else {
-        if pos.iter().all(|p| rels_hold(p, b, syms))
-            && rule.conds.iter().all(|c| negation_holds(c, wmes, syms, b))
-        {
-            out.push(chosen.iter().map(|w| w.expect("assigned")).collect());
+        let picked: Vec<usize> = chosen.iter().map(|k| k.expect("assigned")).collect();
+        if all_hold(pos, &picked, wmes, syms, b) && rule.conds.iter().all(|c| negation_holds(c, wmes, syms, b)) {
+            out.push(picked.iter().map(|&k| wmes[k].0).collect());
         }
         return;
     };
-    for (wid, w) in wmes {
+    for (k, (_, w)) in wmes.iter().enumerate() {
         let saved = b.clone();
         if unify(pos[i], w, syms, b) {
-            chosen[i] = Some(*wid);
+            chosen[i] = Some(k);
             search(rule, pos, wmes, syms, b, chosen, out);
             chosen[i] = None;
         }
@@ -151,7 +152,8 @@ fn search(
 }
 
 /// Bind the equality tests of `p` against `w`; check the tests that need no unbound
-/// variable. Relational tests with unbound operands are checked later by [`rels_hold`].
+/// variable. Relational tests with unbound operands are checked again by [`all_hold`]
+/// once every pattern has its WME.
 fn unify(p: &Pattern, w: &Wme, syms: &Symbols, b: &mut [Option<Symbol>]) -> bool {
     if p.acceptable != w.acceptable {
         return false;
@@ -216,25 +218,24 @@ pub fn rel_holds(r: Rel, val: Symbol, x: Symbol, syms: &Symbols) -> bool {
     }
 }
 
-fn rels_hold(p: &Pattern, b: &[Option<Symbol>], syms: &Symbols) -> bool {
-    // Every field value is known through the bindings only indirectly; re-derive it from
-    // the equality tests: the pattern's fields were unified, so a field with an Eq(Var)
-    // has that variable's value. Fields without one had their non-variable tests checked.
-    for tests in p.fields() {
-        let val = tests.iter().find_map(|t| match t {
-            Test::Eq(Operand::Var(v)) => b[*v as usize],
-            Test::Eq(Operand::Const(c)) => Some(*c),
-            _ => None,
-        });
-        if let Some(val) = val {
-            for t in tests {
-                if !field_ok(t, val, syms, b, false) {
-                    return false;
-                }
-            }
-        }
-    }
-    true
+/// Whether every pattern of `pos` holds, with all its tests, for the WME chosen for it,
+/// now that the bindings are complete (a relational test may name a variable bound by a
+/// later pattern, and the field it tests need not have an equality test; such a test on
+/// a variable nothing binds fails).
+fn all_hold(
+    pos: &[&Pattern],
+    chosen: &[usize],
+    wmes: &[(WmeId, Wme)],
+    syms: &Symbols,
+    b: &[Option<Symbol>],
+) -> bool {
+    pos.iter().zip(chosen).all(|(p, &k)| {
+        let w = &wmes[k].1;
+        p.fields()
+            .into_iter()
+            .zip([w.id, w.attr, w.value])
+            .all(|(tests, val)| tests.iter().all(|t| field_ok(t, val, syms, b, false)))
+    })
 }
 
 /// Whether the negation `c` holds (positive conditions hold trivially here).
@@ -263,27 +264,30 @@ fn exists(
 ) -> bool {
     fn go(
         pos: &[&Pattern],
-        i: usize,
         conds: &[Cond],
         wmes: &[(WmeId, Wme)],
         syms: &Symbols,
         b: &mut Vec<Option<Symbol>>,
+        chosen: &mut Vec<usize>,
     ) -> bool {
+        let i = chosen.len();
         if i == pos.len() {
-            return pos.iter().all(|p| rels_hold(p, b, syms))
+            return all_hold(pos, chosen, wmes, syms, b)
                 && conds.iter().all(|c| negation_holds(c, wmes, syms, b));
         }
-        for (_, w) in wmes {
+        for (k, (_, w)) in wmes.iter().enumerate() {
             let saved = b.clone();
-            if unify(pos[i], w, syms, b) && go(pos, i + 1, conds, wmes, syms, b) {
+            chosen.push(k);
+            if unify(pos[i], w, syms, b) && go(pos, conds, wmes, syms, b, chosen) {
                 return true;
             }
+            chosen.pop();
             *b = saved;
         }
         false
     }
     let mut b = b.to_vec();
-    go(&pos, 0, conds, wmes, syms, &mut b)
+    go(&pos, conds, wmes, syms, &mut b, &mut Vec::new())
 }
 
 /// The variable bindings of a match: for each variable bound by a top-level positive
