@@ -2,6 +2,8 @@
 //! own file and is a call into the library; this file only parses arguments and maps errors to
 //! exit codes (0 success, 1 runtime failure, 2 bad usage or input).
 
+pub mod hrta;
+
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -19,6 +21,12 @@ pub struct Cli {
 pub enum Command {
     /// Print the version and the built-in knowledge levels.
     Version,
+    /// Human-robot workplaces: simulate a cycle, optimize the task allocation.
+    Hrta {
+        /// What to do with the workplace.
+        #[command(subcommand)]
+        command: hrta::HrtaCommand,
+    },
 }
 
 /// Parse the process arguments, run the command and return its exit code.
@@ -36,5 +44,6 @@ pub fn main() -> ExitCode {
             println!("cognicell {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Hrta { command } => hrta::run(command),
     }
 }

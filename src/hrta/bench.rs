@@ -1,0 +1,1 @@
+//! Workloads for `cognicell bench hrta`.
