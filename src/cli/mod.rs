@@ -3,6 +3,7 @@
 //! exit codes (0 success, 1 runtime failure, 2 bad usage or input).
 
 pub mod check;
+pub mod hrta;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -23,6 +24,12 @@ pub enum Command {
     Version,
     /// Check rule files: parse, follow `source`, expand `gp`, make Soar's pre-load checks.
     Check(check::CheckArgs),
+    /// Human-robot workplaces: simulate a cycle, optimize the task allocation.
+    Hrta {
+        /// What to do with the workplace.
+        #[command(subcommand)]
+        command: hrta::HrtaCommand,
+    },
 }
 
 /// Parse the process arguments, run the command and return its exit code.
@@ -41,5 +48,6 @@ pub fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Check(args) => check::run(&args),
+        Command::Hrta { command } => hrta::run(command),
     }
 }
