@@ -136,6 +136,8 @@ pub(crate) struct Node {
     pub linked: bool,
     /// Number of productions using it.
     pub refs: u32,
+    /// Tokens made at it so far (its left activations).
+    pub made: u64,
 }
 
 impl Node {

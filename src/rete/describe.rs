@@ -46,7 +46,7 @@ impl Rete {
                     .collect();
                 let _ = write!(line, "  hash {}", keys.join(" "));
             }
-            let _ = write!(line, "  [{} tokens", n.count);
+            let _ = write!(line, "  [{} tokens, {} made", n.count, n.made);
             if n.refs > 1 {
                 let _ = write!(line, ", shared by {}", n.refs);
             }
@@ -137,6 +137,15 @@ fn test_text(t: &Test, rule: &Rule, syms: &Symbols) -> String {
         }
         Test::Goal => "state".to_string(),
         Test::Impasse => "impasse".to_string(),
+    }
+}
+
+/// A variable as written in Soar, `<name>` (the compiler may keep names without brackets).
+fn var_name(rule: &Rule, v: super::cond::Var) -> String {
+    match rule.var_names.get(v as usize) {
+        Some(n) if n.starts_with('<') => n.clone(),
+        Some(n) => format!("<{n}>"),
+        None => format!("<#{v}>"),
     }
 }
 

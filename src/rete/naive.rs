@@ -53,10 +53,7 @@ impl Matcher for NaiveMatcher {
         let id = RuleId(self.rules.len() as u32);
         let now: BTreeSet<_> = all_matches(&rule, ctx).into_iter().collect();
         for t in &now {
-            self.changes.push(MatchChange::Assert {
-                rule: id,
-                token: Token { wmes: t.clone() },
-            });
+            self.changes.push(MatchChange::Assert { rule: id, token: Token { wmes: t.clone() } });
         }
         self.rules.push(Some(rule));
         self.sets.push(now);
@@ -67,10 +64,7 @@ impl Matcher for NaiveMatcher {
         if let Some(slot) = self.rules.get_mut(id.0 as usize) {
             *slot = None;
             for t in std::mem::take(&mut self.sets[id.0 as usize]) {
-                self.changes.push(MatchChange::Retract {
-                    rule: id,
-                    token: Token { wmes: t },
-                });
+                self.changes.push(MatchChange::Retract { rule: id, token: Token { wmes: t } });
             }
         }
     }
@@ -81,11 +75,7 @@ impl Matcher for NaiveMatcher {
 
     fn remove_wme(&mut self, w: WmeId, ctx: &Ctx) {
         // The WME is still in working memory: match as if it were gone.
-        let view = Ctx {
-            wm: ctx.wm,
-            syms: ctx.syms,
-            hide: Some(w),
-        };
+        let view = Ctx { wm: ctx.wm, syms: ctx.syms, hide: Some(w) };
         self.refresh(&view);
     }
 
@@ -104,54 +94,58 @@ impl Matcher for NaiveMatcher {
 /// Every match of `rule` in working memory: the WMEs for its top-level positive patterns,
 /// in rule order.
 pub fn all_matches(rule: &Rule, ctx: &Ctx) -> Vec<Box<[WmeId]>> {
-    let wmes: Vec<(WmeId, Wme)> = ctx
-        .wm
-        .iter()
-        .filter(|(id, _)| Some(*id) != ctx.hide)
-        .map(|(i, w)| (i, *w))
-        .collect();
+    let wmes: Vec<(WmeId, Wme)> =
+        ctx.wm.iter().filter(|(id, _)| Some(*id) != ctx.hide).map(|(i, w)| (i, *w)).collect();
     let mut out = Vec::new();
     let mut b = vec![None; rule.nvars as usize];
     let pos: Vec<&Pattern> = rule.positives().collect();
-    let mut chosen = Vec::new();
-    search(
-        rule,
-        &pos,
-        0,
-        &wmes,
-        ctx.syms,
-        &mut b,
-        &mut chosen,
-        &mut out,
-    );
+    let mut chosen = vec![None; pos.len()];
+    search(rule, &pos, &wmes, ctx.syms, &mut b, &mut chosen, &mut out);
     out
 }
 
-#[allow(clippy::too_many_arguments)]
+/// How many of a pattern's equality-tested fields are already bound: the search takes
+/// the most constrained pattern next, so that it joins through bound identifiers instead
+/// of enumerating cross products. The order changes nothing but speed.
+fn bound_count(p: &Pattern, b: &[Option<Symbol>]) -> usize {
+    let mut n = 0;
+    for (i, f) in p.fields().iter().enumerate() {
+        for t in f.iter() {
+            match t {
+                Test::Eq(Operand::Var(v)) if b[*v as usize].is_some() => n += if i == 0 { 4 } else { 2 },
+                Test::Eq(Operand::Const(_)) => n += 1,
+                _ => {}
+            }
+        }
+    }
+    n
+}
+
 fn search(
     rule: &Rule,
     pos: &[&Pattern],
-    i: usize,
     wmes: &[(WmeId, Wme)],
     syms: &Symbols,
     b: &mut Vec<Option<Symbol>>,
-    chosen: &mut Vec<usize>,
+    chosen: &mut Vec<Option<usize>>,
     out: &mut Vec<Box<[WmeId]>>,
 ) {
-    if i == pos.len() {
-        if all_hold(pos, chosen, wmes, syms, b)
-            && rule.conds.iter().all(|c| negation_holds(c, wmes, syms, b))
-        {
-            out.push(chosen.iter().map(|&k| wmes[k].0).collect());
+    let next = (0..pos.len())
+        .filter(|i| chosen[*i].is_none())
+        .max_by_key(|i| (bound_count(pos[*i], b), usize::MAX - i));
+    let Some(i) = next else {
+        let picked: Vec<usize> = chosen.iter().map(|k| k.expect("assigned")).collect();
+        if all_hold(pos, &picked, wmes, syms, b) && rule.conds.iter().all(|c| negation_holds(c, wmes, syms, b)) {
+            out.push(picked.iter().map(|&k| wmes[k].0).collect());
         }
         return;
-    }
+    };
     for (k, (_, w)) in wmes.iter().enumerate() {
         let saved = b.clone();
         if unify(pos[i], w, syms, b) {
-            chosen.push(k);
-            search(rule, pos, i + 1, wmes, syms, b, chosen, out);
-            chosen.pop();
+            chosen[i] = Some(k);
+            search(rule, pos, wmes, syms, b, chosen, out);
+            chosen[i] = None;
         }
         *b = saved;
     }
@@ -166,12 +160,13 @@ fn unify(p: &Pattern, w: &Wme, syms: &Symbols, b: &mut [Option<Symbol>]) -> bool
     }
     for (tests, val) in p.fields().into_iter().zip([w.id, w.attr, w.value]) {
         for t in tests {
-            if let Test::Eq(Operand::Var(v)) = t {
-                match b[*v as usize] {
+            match t {
+                Test::Eq(Operand::Var(v)) => match b[*v as usize] {
                     Some(x) if x != val => return false,
                     Some(_) => {}
                     None => b[*v as usize] = Some(val),
-                }
+                },
+                _ => {}
             }
         }
         for t in tests {
@@ -185,13 +180,7 @@ fn unify(p: &Pattern, w: &Wme, syms: &Symbols, b: &mut [Option<Symbol>]) -> bool
 
 /// Whether test `t` holds for field value `val` under bindings `b`. With `lenient`, a test
 /// against an unbound variable counts as holding (to be checked again when bound).
-pub fn field_ok(
-    t: &Test,
-    val: Symbol,
-    syms: &Symbols,
-    b: &[Option<Symbol>],
-    lenient: bool,
-) -> bool {
+pub fn field_ok(t: &Test, val: Symbol, syms: &Symbols, b: &[Option<Symbol>], lenient: bool) -> bool {
     let operand = |o: &Operand| match o {
         Operand::Const(c) => Some(*c),
         Operand::Var(v) => b[*v as usize],

@@ -141,6 +141,7 @@ impl Rete {
     pub(crate) fn activate(&mut self, node: u32, parent: u32, wme: u32, cx: &Ctx) {
         let t = self.toks.make(node, parent, wme, self.epoch);
         self.counters.left_activations += 1;
+        self.nodes[node].made += 1;
         match self.nodes[node].kind {
             Kind::Join(_) => self.join_left(node, t, cx),
             Kind::Neg(_) => self.neg_left(node, t, cx),
