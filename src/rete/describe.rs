@@ -40,9 +40,7 @@ impl Rete {
                 let keys: Vec<String> = step
                     .hash
                     .iter()
-                    .map(|&(f, v)| {
-                        format!("{}={}", FIELDS[f as usize], p.rule.var_names[v as usize])
-                    })
+                    .map(|&(f, v)| format!("{}={}", FIELDS[f as usize], var_name(&p.rule, v)))
                     .collect();
                 let _ = write!(line, "  hash {}", keys.join(" "));
             }
@@ -121,11 +119,7 @@ fn field_text(tests: &[&Test], rule: &Rule, syms: &Symbols) -> String {
 
 fn test_text(t: &Test, rule: &Rule, syms: &Symbols) -> String {
     let operand = |o: &Operand| match o {
-        Operand::Var(v) => rule
-            .var_names
-            .get(*v as usize)
-            .cloned()
-            .unwrap_or_else(|| format!("<#{v}>")),
+        Operand::Var(v) => var_name(rule, *v),
         Operand::Const(c) => sym(*c, syms),
     };
     match t {
