@@ -160,13 +160,12 @@ fn unify(p: &Pattern, w: &Wme, syms: &Symbols, b: &mut [Option<Symbol>]) -> bool
     }
     for (tests, val) in p.fields().into_iter().zip([w.id, w.attr, w.value]) {
         for t in tests {
-            match t {
-                Test::Eq(Operand::Var(v)) => match b[*v as usize] {
+            if let Test::Eq(Operand::Var(v)) = t {
+                match b[*v as usize] {
                     Some(x) if x != val => return false,
                     Some(_) => {}
                     None => b[*v as usize] = Some(val),
-                },
-                _ => {}
+                }
             }
         }
         for t in tests {
