@@ -367,6 +367,10 @@ impl Harness {
     }
 
     fn compare(&mut self) -> Result<(), TestCaseError> {
+        let ctx = Ctx::new(&self.wm, &self.u.syms);
+        if let Err(e) = self.rete.check_invariants(&ctx) {
+            return Err(TestCaseError::fail(format!("invariant broken: {e}")));
+        }
         let (mut a, mut b) = (Vec::new(), Vec::new());
         self.rete.take_changes(&mut a);
         self.naive.take_changes(&mut b);

@@ -85,8 +85,11 @@ impl World {
         self.naive.remove_rule(r, &ctx);
     }
 
-    /// The changes since last asked, checked equal between the matchers.
+    /// The changes since last asked, checked equal between the matchers (and the
+    /// network's invariants checked).
     fn changes(&mut self) -> Vec<MatchChange> {
+        let ctx = Ctx::new(&self.wm, &self.syms);
+        assert_eq!(self.rete.check_invariants(&ctx), Ok(()));
         let (mut a, mut b) = (Vec::new(), Vec::new());
         self.rete.take_changes(&mut a);
         self.naive.take_changes(&mut b);
@@ -96,6 +99,8 @@ impl World {
 
     /// The match set, checked equal between the matchers, sorted.
     fn matches(&self, r: RuleId) -> Vec<Vec<WmeId>> {
+        let ctx = Ctx::new(&self.wm, &self.syms);
+        assert_eq!(self.rete.check_invariants(&ctx), Ok(()));
         let mut a = self.rete.match_set(r);
         let mut b = self.naive.match_set(r);
         a.sort();
@@ -341,7 +346,11 @@ fn nested_ncc_with_negation_inside() {
 #[test]
 fn r_negation_below_ncc_counts_a_wme_once() {
     let mut w = World::new();
-    let r = w.rule("<s> ^a 1; -{<s> ^b <y>, -<y> ^c <any>}; -<q> ^c d");
+    // The last negation mentions <s>, so it is placed below the NCC.
+    let r = w.rule("<s> ^a 1; -{<s> ^b <y>, -<y> ^c <any>}; -<q> & <> <s> ^c d");
+    let text = w.rete.describe(r, &w.syms);
+    let at = |needle: &str| text.find(needle).expect(needle);
+    assert!(at("ncc") < at("^c d"), "{text}");
     let _s2 = w.add("S2", "a", "1");
     let _s1 = w.add("S1", "a", "1");
     let _b = w.add("S1", "b", "Y1");

@@ -14,6 +14,7 @@ mod alpha;
 pub mod bench;
 mod beta;
 mod build;
+mod check;
 pub mod compile;
 pub mod cond;
 mod describe;
@@ -99,6 +100,11 @@ pub trait Matcher {
     fn take_changes(&mut self, out: &mut Vec<MatchChange>);
     /// The current match set of a rule (for inspection and tests), in no particular order.
     fn match_set(&self, rule: RuleId) -> Vec<Token>;
+    /// How the matcher holds a rule, for `print --internal` (the RETE: its join order and
+    /// nodes); `None` when the matcher has nothing to show.
+    fn describe(&self, _rule: RuleId, _syms: &Symbols) -> Option<String> {
+        None
+    }
 }
 
 /// The bindings of an instantiation: each variable bound by a top-level positive pattern

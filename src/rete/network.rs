@@ -264,6 +264,10 @@ impl Matcher for Rete {
         self.mark = 0;
     }
 
+    fn describe(&self, rule: RuleId, syms: &crate::wm::Symbols) -> Option<String> {
+        Some(Rete::describe(self, rule, syms))
+    }
+
     fn match_set(&self, rule: RuleId) -> Vec<Token> {
         let Some(Some(p)) = self.prods.get(rule.0 as usize) else {
             return Vec::new();

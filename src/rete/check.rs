@@ -1,0 +1,148 @@
+//! The network's invariants, checked from scratch: what every call must leave true.
+//!
+//! Tests call [`Rete::check_invariants`] after each step; it recomputes what the
+//! incremental structures summarise (memory counts, right-unlinking state, blocker and
+//! result counts, alpha-memory contents) and reports the first disagreement.
+
+use super::Ctx;
+use super::alpha::fields;
+use super::beta::Kind;
+use super::network::Rete;
+use super::store::NONE;
+use super::token::DYING;
+use crate::wm::WmeId;
+
+impl Rete {
+    /// Check the network's invariants against working memory; `Err` names the first one
+    /// broken. Costly (it recomputes every memory's summary): for tests and debugging.
+    pub fn check_invariants(&self, ctx: &Ctx) -> Result<(), String> {
+        self.check_alpha(ctx)?;
+        for (n, node) in self.nodes.iter() {
+            let toks = self.memory(n);
+            if toks.len() != node.count as usize {
+                return Err(format!(
+                    "node {n}: count {} but {} tokens",
+                    node.count,
+                    toks.len()
+                ));
+            }
+            if node.spec().is_some() && node.linked != (node.count > 0) {
+                return Err(format!(
+                    "node {n}: linked {} with {} tokens",
+                    node.linked, node.count
+                ));
+            }
+            for &t in &toks {
+                self.check_token(n, t, ctx)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn check_alpha(&self, ctx: &Ctx) -> Result<(), String> {
+        for (a, amem) in self.alpha.amems.iter() {
+            let all = self.alpha.indexes[amem.indexes[0]].all;
+            let mut e = self.alpha.buckets[all].head;
+            let mut n = 0;
+            while e != NONE {
+                let w = WmeId(self.alpha.entries[e].wme);
+                if !amem.spec.accepts(ctx.wm.wme(w), ctx.syms) {
+                    return Err(format!("alpha memory {a} holds a WME it does not accept"));
+                }
+                n += 1;
+                e = self.alpha.entries[e].next;
+            }
+            let expect = Rete::live_wmes(&self.known, ctx)
+                .filter(|(_, w)| amem.spec.accepts(w, ctx.syms))
+                .count();
+            if n != amem.count as usize || n != expect {
+                return Err(format!(
+                    "alpha memory {a}: count {} list {n} expected {expect}",
+                    amem.count
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn check_token(&self, n: u32, t: u32, ctx: &Ctx) -> Result<(), String> {
+        let node = &self.nodes[n];
+        let tok = &self.toks.pool[t];
+        if tok.node != n {
+            return Err(format!(
+                "token {t} in node {n}'s memory names node {}",
+                tok.node
+            ));
+        }
+        let parent_node = if tok.parent == NONE {
+            NONE
+        } else {
+            self.toks.pool[tok.parent].node
+        };
+        if parent_node != node.parent {
+            return Err(format!(
+                "token {t}: parent in node {parent_node}, node's parent {}",
+                node.parent
+            ));
+        }
+        match &node.kind {
+            Kind::Neg(_) => {
+                let blockers = self.blockers(n, t, ctx);
+                if blockers != tok.count {
+                    return Err(format!(
+                        "negative node {n} token {t}: count {} but {blockers} blockers",
+                        tok.count
+                    ));
+                }
+                if (tok.first_child == NONE) != (tok.count > 0) && !node.children.is_empty() {
+                    return Err(format!(
+                        "negative node {n} token {t}: children disagree with count"
+                    ));
+                }
+            }
+            Kind::Ncc { partner, .. } => {
+                let results = self
+                    .memory(*partner)
+                    .into_iter()
+                    .filter(|&r| self.owner(*partner, r) == t)
+                    .count();
+                if tok.count == DYING || results != tok.count as usize {
+                    return Err(format!(
+                        "NCC node {n} owner {t}: count {} but {results} results",
+                        tok.count
+                    ));
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// The number of WMEs that block token `t` of negative node `n`, recomputed.
+    fn blockers(&self, n: u32, t: u32, ctx: &Ctx) -> u32 {
+        let Some(s) = self.nodes[n].spec() else {
+            return 0;
+        };
+        let all = self.alpha.indexes[self.alpha.amems[s.amem].indexes[0]].all;
+        let key = self.left_key(n, t, ctx.wm);
+        let mut count = 0;
+        let mut e = self.alpha.buckets[all].head;
+        while e != NONE {
+            let f = fields(ctx.wm.wme(WmeId(self.alpha.entries[e].wme)));
+            let keyed = (0..3).all(|i| s.mask & (1 << i) == 0 || f[i] == key[i]);
+            if keyed && self.join_tests(n, t, &f, ctx) {
+                count += 1;
+            }
+            e = self.alpha.entries[e].next;
+        }
+        count
+    }
+
+    fn owner(&self, partner: u32, r: u32) -> u32 {
+        let Kind::Partner { ncc } = self.nodes[partner].kind else {
+            return NONE;
+        };
+        self.toks
+            .up(r, self.nodes[partner].depth - self.nodes[ncc].depth)
+    }
+}
