@@ -11,6 +11,7 @@
 //! (mask 0 is the plain list of all of them); each WME has one [`Entry`] per index, on an
 //! intrusive doubly-linked bucket list, so adding and removing a WME is O(1) per index.
 
+use super::bucket::{BucketKey, BucketMap};
 use super::cond::Rel;
 use super::naive::rel_holds;
 use super::store::{FxMap, NONE, Pool, Slots};
@@ -21,48 +22,6 @@ pub(crate) type Key = [Symbol; 3];
 
 /// Filler for key positions a key does not use.
 pub(crate) const PAD: Symbol = Symbol::Int(0);
-
-/// The name of a memory bucket (or dispatch entry): its owner (a node, an alpha index, a
-/// dispatch mask) and key values. Equality is exact; the hash folds the fields into one
-/// word, which is all the table needs and much cheaper than hashing each symbol.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct BucketKey {
-    /// The owner.
-    pub owner: u32,
-    /// The key values.
-    pub k: Key,
-}
-
-impl BucketKey {
-    /// The bucket key of `owner` for `k`.
-    #[inline]
-    pub(crate) fn new(owner: u32, k: Key) -> BucketKey {
-        BucketKey { owner, k }
-    }
-}
-
-/// A symbol as one word for hashing (distinct kinds get distinct offsets).
-#[inline]
-fn word(s: Symbol) -> u64 {
-    match s {
-        Symbol::Id(i) => i as u64 ^ 0x9e37_79b9_7f4a_7c15,
-        Symbol::Str(i) => i as u64 ^ 0xc2b2_ae3d_27d4_eb4f,
-        Symbol::Int(i) => i as u64,
-        Symbol::Float(b) => b.0 ^ 0x1656_67b1_9e37_79f9,
-    }
-}
-
-impl std::hash::Hash for BucketKey {
-    #[inline]
-    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
-        const K: u64 = 0x2545_f491_4f6c_dd1d;
-        let mut x = self.owner as u64;
-        for s in self.k {
-            x = (x ^ word(s)).wrapping_mul(K).rotate_left(29);
-        }
-        h.write_u64(x);
-    }
-}
 
 /// The three fields of a WME, in order.
 #[inline]
@@ -247,7 +206,7 @@ pub(crate) struct AlphaNet {
     /// Index buckets.
     pub buckets: Pool<ABucket>,
     /// (index, key) → bucket, for hashed indexes.
-    pub map: FxMap<BucketKey, u32>,
+    pub map: BucketMap,
     /// Per WME (by arena index): head of its entry list.
     pub wme_entries: Vec<u32>,
     dispatch: FxMap<BucketKey, Vec<u32>>,
@@ -332,12 +291,12 @@ impl AlphaNet {
         if ix.mask == 0 {
             return ix.all;
         }
-        let key = BucketKey::new(index, masked(fields(wme), ix.mask));
-        if let Some(&b) = self.map.get(&key) {
+        let (mask, key) = (ix.mask, masked(fields(wme), ix.mask));
+        if let Some(b) = self.map.get(index, mask, &key) {
             return b;
         }
         let b = self.buckets.alloc(ABucket { head: NONE, len: 0 });
-        self.map.insert(key, b);
+        self.map.insert(index, mask, &key, b);
         b
     }
 
@@ -361,8 +320,7 @@ impl AlphaNet {
         self.buckets[bucket].len -= 1;
         let mask = self.indexes[index].mask;
         if self.buckets[bucket].len == 0 && mask != 0 {
-            self.map
-                .remove(&BucketKey::new(index, masked(fields(wme), mask)));
+            self.map.remove(index, mask, &masked(fields(wme), mask));
             self.buckets.free(bucket);
         }
         self.entries.free(e);
@@ -375,7 +333,7 @@ impl AlphaNet {
         if ix.mask == 0 {
             Some(ix.all)
         } else {
-            self.map.get(&BucketKey::new(index, *key)).copied()
+            self.map.get(index, ix.mask, key)
         }
     }
 

@@ -288,7 +288,9 @@ pub fn run() -> Vec<(String, f64, String)> {
         per_change,
         "µs per WME change (median of 5 runs)".into(),
     ));
-    let st = churn.world.rete.stats();
+    // Memory on a fuller network: every churn production active (100,000 tokens).
+    let full = Churn::new(1000, 1, 0, 4);
+    let st = full.world.rete.stats();
     out.push((
         "memory: bytes per token".into(),
         st.bytes_per_token(),

@@ -8,7 +8,7 @@
 //! linked into its alpha memory's successor list only while its left memory is non-empty
 //! (right unlinking), so a WME never visits a node that has nothing to join with.
 
-use super::alpha::{BucketKey, Key, PAD, fields};
+use super::alpha::{Key, PAD, fields};
 use super::cond::Rel;
 use super::naive::rel_holds;
 use super::network::Rete;
@@ -207,7 +207,8 @@ impl Rete {
     }
 
     fn bucket_for(&mut self, node: u32, key: &Key) -> u32 {
-        if let Some(&b) = self.left.get(&BucketKey::new(node, *key)) {
+        let mask = self.nodes[node].mask();
+        if let Some(b) = self.left.get(node, mask, key) {
             return b;
         }
         let first = self.nodes[node].first_bucket;
@@ -221,7 +222,7 @@ impl Rete {
             self.buckets[first].prev = b;
         }
         self.nodes[node].first_bucket = b;
-        self.left.insert(BucketKey::new(node, *key), b);
+        self.left.insert(node, mask, key, b);
         b
     }
 
@@ -242,7 +243,7 @@ impl Rete {
         self.buckets[b].len -= 1;
         if self.buckets[b].len == 0 && self.nodes[node].single != b {
             let key = self.left_key(node, t, wm);
-            self.left.remove(&BucketKey::new(node, key));
+            self.left.remove(node, self.nodes[node].mask(), &key);
             let BBucket { next, prev, .. } = self.buckets[b];
             if prev != NONE {
                 self.buckets[prev].next = next;

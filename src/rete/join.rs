@@ -5,7 +5,7 @@
 //! (relations between variables, second equalities on one field) are checked per pair.
 
 use super::Ctx;
-use super::alpha::{BucketKey, Key, fields, masked};
+use super::alpha::{Key, fields, masked};
 use super::beta::Kind;
 use super::network::Rete;
 use super::store::NONE;
@@ -40,9 +40,7 @@ impl Rete {
         if n.single != NONE {
             return Some(n.single);
         }
-        self.left
-            .get(&BucketKey::new(node, masked(*f, n.mask())))
-            .copied()
+        self.left.get(node, n.mask(), &masked(*f, n.mask()))
     }
 
     /// A token arrives at join `node`: store it, then join it with the matching WMEs.

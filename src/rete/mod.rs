@@ -13,6 +13,7 @@
 mod alpha;
 pub mod bench;
 mod beta;
+mod bucket;
 mod build;
 mod check;
 pub mod compile;

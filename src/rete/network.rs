@@ -42,8 +42,9 @@
 //! assert_eq!(rete.match_set(p).len(), 1);
 //! ```
 
-use super::alpha::{AlphaNet, BucketKey, fields};
+use super::alpha::{AlphaNet, fields};
 use super::beta::{BBucket, Kind, Node};
+use super::bucket::BucketMap;
 use super::build::ShareKey;
 use super::cond::Rule;
 use super::stats::Counters;
@@ -73,7 +74,7 @@ pub struct Rete {
     pub(crate) toks: Tokens,
     pub(crate) buckets: Pool<BBucket>,
     /// (node, key) → bucket of the node's memory, for hashed memories.
-    pub(crate) left: FxMap<BucketKey, u32>,
+    pub(crate) left: BucketMap,
     pub(crate) prods: Vec<Option<Prod>>,
     pub(crate) share: FxMap<ShareKey, u32>,
     /// Which WMEs (by arena index) the network holds.
@@ -102,7 +103,7 @@ impl Rete {
             nodes: Slots::default(),
             toks: Tokens::default(),
             buckets: Pool::default(),
-            left: FxMap::default(),
+            left: BucketMap::default(),
             prods: Vec::new(),
             share: FxMap::default(),
             known: Vec::new(),

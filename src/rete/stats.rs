@@ -1,7 +1,7 @@
 //! Counters and sizes of the network: how many nodes of each kind, tokens and alpha
 //! entries it holds, what they cost in bytes, and how many activations it has done.
 
-use super::alpha::{ABucket, BucketKey, Entry};
+use super::alpha::{ABucket, Entry};
 use super::beta::{BBucket, Kind};
 use super::network::Rete;
 use super::token::Tok;
@@ -108,11 +108,6 @@ impl fmt::Display for Stats {
     }
 }
 
-/// Bytes of one hash-table slot holding `(K, V)` (hashbrown: the pair plus a control byte).
-fn slot<K, V>() -> usize {
-    size_of::<(K, V)>() + 1
-}
-
 impl Rete {
     /// The network's size and activity.
     pub fn stats(&self) -> Stats {
@@ -138,11 +133,11 @@ impl Rete {
         }
         s.token_bytes = self.toks.pool.capacity() * size_of::<Tok>()
             + self.buckets.capacity() * size_of::<BBucket>()
-            + self.left.capacity() * slot::<BucketKey, u32>()
+            + self.left.bytes()
             + self.toks.by_wme.capacity() * size_of::<u32>();
         s.alpha_bytes = self.alpha.entries.capacity() * size_of::<Entry>()
             + self.alpha.buckets.capacity() * size_of::<ABucket>()
-            + self.alpha.map.capacity() * slot::<BucketKey, u32>()
+            + self.alpha.map.bytes()
             + self.alpha.wme_entries.capacity() * size_of::<u32>();
         s
     }
