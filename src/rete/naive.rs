@@ -1,5 +1,10 @@
 //! A brute-force matcher: after every WME change it recomputes each rule's match set by
-//! backtracking over working memory and reports the difference.
+//! backtracking over the WMEs it has been given and reports the difference.
+//!
+//! It matches only WMEs announced with `add_wme` (and not yet removed), not everything in
+//! working memory: the kernel adds a batch of WMEs to working memory and then announces
+//! them one by one, and the changes reported for each announcement must not depend on the
+//! WMEs still to come (the RETE cannot see them either).
 //!
 //! It is the specification the RETE is tested against (the differential property test),
 //! and `--matcher naive` on the command line, for cross-checking an agent. It shares no
@@ -16,6 +21,7 @@ use std::collections::BTreeSet;
 #[derive(Default)]
 pub struct NaiveMatcher {
     rules: Vec<Option<Rule>>,
+    known: BTreeSet<WmeId>,
     sets: Vec<BTreeSet<Box<[WmeId]>>>,
     changes: Vec<MatchChange>,
 }
@@ -29,7 +35,7 @@ impl NaiveMatcher {
     fn refresh(&mut self, ctx: &Ctx) {
         for (r, rule) in self.rules.iter().enumerate() {
             let Some(rule) = rule else { continue };
-            let now: BTreeSet<Box<[WmeId]>> = all_matches(rule, ctx).into_iter().collect();
+            let now: BTreeSet<Box<[WmeId]>> = matches_among(rule, ctx, &self.known).into_iter().collect();
             let old = &mut self.sets[r];
             for gone in old.difference(&now) {
                 self.changes.push(MatchChange::Retract {
@@ -51,7 +57,7 @@ impl NaiveMatcher {
 impl Matcher for NaiveMatcher {
     fn add_rule(&mut self, rule: Rule, ctx: &Ctx) -> RuleId {
         let id = RuleId(self.rules.len() as u32);
-        let now: BTreeSet<_> = all_matches(&rule, ctx).into_iter().collect();
+        let now: BTreeSet<_> = matches_among(&rule, ctx, &self.known).into_iter().collect();
         for t in &now {
             self.changes.push(MatchChange::Assert { rule: id, token: Token { wmes: t.clone() } });
         }
@@ -69,14 +75,15 @@ impl Matcher for NaiveMatcher {
         }
     }
 
-    fn add_wme(&mut self, _w: WmeId, ctx: &Ctx) {
+    fn add_wme(&mut self, w: WmeId, ctx: &Ctx) {
+        self.known.insert(w);
         self.refresh(ctx);
     }
 
     fn remove_wme(&mut self, w: WmeId, ctx: &Ctx) {
         // The WME is still in working memory: match as if it were gone.
-        let view = Ctx { wm: ctx.wm, syms: ctx.syms, hide: Some(w) };
-        self.refresh(&view);
+        self.known.remove(&w);
+        self.refresh(ctx);
     }
 
     fn take_changes(&mut self, out: &mut Vec<MatchChange>) {
@@ -96,11 +103,25 @@ impl Matcher for NaiveMatcher {
 pub fn all_matches(rule: &Rule, ctx: &Ctx) -> Vec<Box<[WmeId]>> {
     let wmes: Vec<(WmeId, Wme)> =
         ctx.wm.iter().filter(|(id, _)| Some(*id) != ctx.hide).map(|(i, w)| (i, *w)).collect();
+    matches_in(rule, &wmes, ctx.syms)
+}
+
+/// Every match of `rule` among the live WMEs in `known` (except `ctx.hide`).
+fn matches_among(rule: &Rule, ctx: &Ctx, known: &BTreeSet<WmeId>) -> Vec<Box<[WmeId]>> {
+    let wmes: Vec<(WmeId, Wme)> = known
+        .iter()
+        .filter(|id| Some(**id) != ctx.hide)
+        .filter_map(|&id| ctx.wm.get(id).map(|w| (id, *w)))
+        .collect();
+    matches_in(rule, &wmes, ctx.syms)
+}
+
+fn matches_in(rule: &Rule, wmes: &[(WmeId, Wme)], syms: &Symbols) -> Vec<Box<[WmeId]>> {
     let mut out = Vec::new();
     let mut b = vec![None; rule.nvars as usize];
     let pos: Vec<&Pattern> = rule.positives().collect();
     let mut chosen = vec![None; pos.len()];
-    search(rule, &pos, &wmes, ctx.syms, &mut b, &mut chosen, &mut out);
+    search(rule, &pos, wmes, syms, &mut b, &mut chosen, &mut out);
     out
 }
 
