@@ -4,6 +4,7 @@
 
 pub mod check;
 pub mod hrta;
+pub mod run;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -22,6 +23,8 @@ pub struct Cli {
 pub enum Command {
     /// Print the version and the built-in knowledge levels.
     Version,
+    /// Run a Soar agent: load rule files, run decision cycles, print the trace and stats.
+    Run(run::RunArgs),
     /// Check rule files: parse, follow `source`, expand `gp`, make Soar's pre-load checks.
     Check(check::CheckArgs),
     /// Human-robot workplaces: simulate a cycle, optimize the task allocation.
@@ -48,6 +51,7 @@ pub fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Check(args) => check::run(&args),
+        Command::Run(args) => run::run(&args),
         Command::Hrta { command } => hrta::run(command),
     }
 }

@@ -13,7 +13,6 @@ use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, non_context_values};
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
 use crate::lang::ast;
-use crate::rete::naive::NaiveMatcher;
 use crate::rete::{Ctx, MatchChange, Matcher, RuleId, Token, bindings};
 use crate::trace::{Event, Tracer};
 use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
@@ -280,9 +279,9 @@ impl Agent {
         a
     }
 
-    /// A new agent using the default matcher.
+    /// A new agent using the RETE.
     pub fn new(seed: u64) -> Agent {
-        Agent::with_matcher(Box::new(NaiveMatcher::new()), seed)
+        Agent::with_matcher(Box::new(crate::rete::Rete::new()), seed)
     }
 
     /// Re-seed the random generator (Soar's `srand`).

@@ -536,7 +536,8 @@ impl Agent {
     /// Run whole decision cycles until a stop, or `n` decisions (stopping after the
     /// `stop-phase`, as Soar's `run N` does).
     pub fn run(&mut self, n: Option<u64>) -> StopReason {
-        let start = self.stats.decisions;
+        let mut decided = 0u64;
+        let mut first = true;
         loop {
             if let Some(h) = self.halt {
                 return match h {
@@ -553,24 +554,18 @@ impl Agent {
                 return StopReason::GoalDepthExceeded;
             }
             if let Some(n) = n
-                && self.stats.decisions - start >= n
-                && self.phase_after(self.settings.stop_phase)
+                && decided >= n
+                && self.phase == self.settings.stop_phase
+                && !first
             {
                 return StopReason::DecisionLimit;
+            }
+            first = false;
+            if self.phase == Phase::Decide {
+                decided += 1;
             }
             self.step_phase();
         }
     }
 
-    /// Whether the cycle is just past `p` (the phase after it is next).
-    fn phase_after(&self, p: Phase) -> bool {
-        let next = match p {
-            Phase::Input => Phase::Propose,
-            Phase::Propose => Phase::Decide,
-            Phase::Decide => Phase::Apply,
-            Phase::Apply => Phase::Output,
-            Phase::Output => Phase::Input,
-        };
-        self.phase == next
-    }
 }

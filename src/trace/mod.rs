@@ -110,11 +110,13 @@ pub struct Tracer {
     text: Option<Box<dyn Write>>,
     json: Option<Box<dyn Write>>,
     captured: Option<String>,
+    /// Whether the text trace ends with a newline (Soar starts trace lines on a fresh line).
+    fresh_line: bool,
 }
 
 impl Default for Tracer {
     fn default() -> Self {
-        Tracer { watch: 1, text: None, json: None, captured: None }
+        Tracer { watch: 1, text: None, json: None, captured: None, fresh_line: true }
     }
 }
 
@@ -159,7 +161,13 @@ impl Tracer {
         if self.text.is_none() && self.captured.is_none() {
             return;
         }
-        if let Some(t) = text_line(e, self.watch) {
+        if let Some(mut t) = text_line(e, self.watch) {
+            if !self.fresh_line && !matches!(e, Event::Output { .. }) {
+                t.insert(0, '\n');
+            }
+            if let Some(last) = t.chars().last() {
+                self.fresh_line = last == '\n';
+            }
             if let Some(c) = self.captured.as_mut() {
                 c.push_str(&t);
             }
