@@ -1,0 +1,86 @@
+//! The kernel on real agents: Soar's unit-test agents that need only the top state, the
+//! bundled counting agent, and the RETE against the brute-force matcher on the same run.
+
+use cognicell::kernel::{Agent, StopReason};
+use cognicell::lang::load::{LoadOptions, load_file};
+use cognicell::rete::{Matcher, Rete, naive::NaiveMatcher};
+use std::path::{Path, PathBuf};
+
+fn shared(rel: &str) -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/soar-agents").join(rel);
+    if p.exists() {
+        Some(p)
+    } else {
+        eprintln!("skipped: {} is absent (the Soar agents live in ../shared/soar-agents)", p.display());
+        None
+    }
+}
+
+fn agent_for(path: &Path, matcher: Box<dyn Matcher>) -> Agent {
+    let loaded = load_file(path, &LoadOptions::default());
+    assert!(!loaded.has_errors(), "{:?}", loaded.diagnostics);
+    let mut a = Agent::with_matcher(matcher, 1);
+    let (_, problems) = a.load(&loaded);
+    assert!(problems.is_empty(), "{problems:?}");
+    a
+}
+
+fn run_with(path: &Path, matcher: Box<dyn Matcher>, decisions: Option<u64>) -> (StopReason, Agent, String) {
+    let mut a = agent_for(path, matcher);
+    a.tracer.watch = 1;
+    a.tracer.capture();
+    let r = a.run(decisions);
+    let t = a.tracer.take_captured();
+    (r, a, t)
+}
+
+#[test]
+fn soar_unit_top_state_agents_succeed_with_zero_decisions() {
+    for f in [
+        "soar-unit/BasicTests_testBasicElaborationAndMatch.soar",
+        "soar-unit/BasicTests_testInitialState.soar",
+        "soar-unit/BuiltinRHSTests_testString.soar",
+    ] {
+        let Some(p) = shared(f) else { return };
+        for m in [Box::new(Rete::new()) as Box<dyn Matcher>, Box::new(NaiveMatcher::new())] {
+            let (r, a, _) = run_with(&p, m, Some(10));
+            assert_eq!(r, StopReason::Succeeded, "{f}");
+            assert_eq!(a.stats.decisions, 0, "{f}");
+        }
+    }
+}
+
+#[test]
+fn counting_agent_counts_to_its_limit_and_halts() {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/agents/count.soar");
+    let (r, a, trace) = run_with(&p, Box::new(Rete::new()), Some(100));
+    assert_eq!(r, StopReason::Halted);
+    // initialize + 10 increments; the halt fires while proposing the twelfth decision
+    assert_eq!(a.stats.decisions, 11);
+    assert!(trace.contains("count: 10"), "{trace}");
+    assert!(trace.contains("    11:    O: O11 (increment)"), "{trace}");
+}
+
+#[test]
+fn same_seed_gives_an_identical_trace() {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/agents/count.soar");
+    let (_, _, t1) = run_with(&p, Box::new(Rete::new()), Some(100));
+    let (_, _, t2) = run_with(&p, Box::new(Rete::new()), Some(100));
+    assert_eq!(t1, t2);
+}
+
+#[test]
+fn towers_of_hanoi_first_decisions_follow_soars_trace_with_both_matchers() {
+    let Some(p) = shared("soar-unit/FunctionalTests_testTowersOfHanoi.soar") else { return };
+    let Some(expected) = shared("traces/towers-of-hanoi.watch1.txt") else { return };
+    let expected = std::fs::read_to_string(expected).expect("trace");
+    let decisions = |t: &str| -> Vec<String> {
+        t.lines().filter(|l| l.trim_start().chars().next().is_some_and(|c| c.is_ascii_digit())).map(str::to_owned).collect()
+    };
+    let want: Vec<String> = decisions(&expected).into_iter().take(3).collect();
+    for m in [Box::new(Rete::new()) as Box<dyn Matcher>, Box::new(NaiveMatcher::new())] {
+        let (r, _, t) = run_with(&p, m, Some(3));
+        assert_eq!(r, StopReason::DecisionLimit);
+        assert_eq!(decisions(&t), want);
+    }
+}
