@@ -24,10 +24,12 @@
 //! directives and diagnostics, and the kernel decides what they mean at run time.
 
 pub mod ast;
+pub mod bench;
 pub mod check;
 pub mod diagnostic;
 pub mod directive;
 mod expect;
+mod fast;
 pub mod functions;
 mod gp;
 pub mod load;
@@ -38,4 +40,4 @@ mod remap;
 mod split;
 
 pub use diagnostic::{Diagnostic, FileId, Severity, SourceMap};
-pub use parser::{parse_in_file, parse_production_body, parse_str};
+pub use parser::{BodyParser, parse_body_with, parse_in_file, parse_production_body, parse_str};

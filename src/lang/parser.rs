@@ -5,6 +5,7 @@
 use super::ast::*;
 use super::diagnostic::{Diagnostic, FileId};
 use super::expect;
+use super::fast;
 use super::gp;
 use super::prescan::prescan;
 use super::remap::Remap;
@@ -13,13 +14,13 @@ use pest::Parser;
 use pest::iterators::Pair;
 
 #[allow(missing_docs)]
-mod grammar {
+pub mod grammar {
     /// The pest parser generated from `grammar/soar.pest`.
     #[derive(pest_derive::Parser)]
     #[grammar = "../grammar/soar.pest"]
     pub struct SoarParser;
 }
-pub(crate) use grammar::{Rule, SoarParser};
+pub use grammar::{Rule, SoarParser};
 
 /// Parse a whole rule file: productions (with `gp` templates expanded) and commands, in file
 /// order, plus every problem found. Diagnostics point into `FileId(0)`; use
@@ -40,6 +41,31 @@ pub fn parse_in_file(text: &str, file: FileId) -> (Vec<Item>, Vec<Diagnostic>) {
     }
     diags.sort_by_key(|d| d.span.start);
     (items, diags)
+}
+
+/// Which parser [`parse_body_with`] uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyParser {
+    /// The hand-written fast parser alone (`None` means "not well formed").
+    Fast,
+    /// The pest grammar alone.
+    Pest,
+}
+
+/// Parse one production body with one of the two parsers, after the pre-scan; for the
+/// differential tests that keep the fast parser identical to the grammar.
+pub fn parse_body_with(body: &str, which: BodyParser) -> (Option<Production>, Vec<Diagnostic>) {
+    let remap = Remap::offset(0);
+    let whole = Span::new(0, body.len());
+    let mut diags = prescan(body, &|s, e| Span::new(s, e));
+    if !diags.is_empty() {
+        return (None, diags);
+    }
+    let p = match which {
+        BodyParser::Fast => fast::parse(body, &remap, whole, &mut diags),
+        BodyParser::Pest => pest_production(body, &remap, whole, &mut diags),
+    };
+    (p, diags)
 }
 
 /// Parse the body of one production (the text between the braces of `sp {...}`). Offsets
@@ -162,6 +188,20 @@ fn production(
         diags.extend(pre);
         return None;
     }
+    if let Some(p) = fast::parse(text, remap, whole, diags) {
+        return Some(p);
+    }
+    pest_production(text, remap, whole, diags)
+}
+
+/// Parse a production body with the pest grammar only (the authority on the language; used
+/// when the fast parser rejects a body, to say why, and by the differential tests).
+fn pest_production(
+    text: &str,
+    remap: &Remap,
+    whole: Span,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<Production> {
     match SoarParser::parse(Rule::production_body, text) {
         Ok(mut pairs) => {
             let body = pairs.next()?;
@@ -180,7 +220,7 @@ struct Builder<'a> {
     diags: &'a mut Vec<Diagnostic>,
 }
 
-fn is_identifier_like(s: &str) -> bool {
+pub(crate) fn is_identifier_like(s: &str) -> bool {
     let b = s.as_bytes();
     b.len() >= 2 && b[0].is_ascii_alphabetic() && b[1..].iter().all(u8::is_ascii_digit)
 }
@@ -238,71 +278,12 @@ impl<'a> Builder<'a> {
             return unescape(inner.into_inner().next().map(|s| s.as_str()).unwrap_or(""));
         }
         let name = inner.as_str().to_string();
-        let problem = if is_identifier_like(&name) {
-            Some((
-                format!("`{name}` cannot be a production name: Soar reads it as an identifier"),
-                format!(
-                    "Soar rejects names made of one letter and digits (like `S1`); rename it, e.g. `{name}-rule` or `rule*{name}`"
-                ),
-            ))
-        } else if name.starts_with('<') && name.ends_with('>') {
-            Some((
-                format!("`{name}` cannot be a production name: it is a variable"),
-                "give the production a name first: `sp {my-rule (state <s> ...) --> ...}`".into(),
-            ))
-        } else if SoarParser::parse(Rule::int_constant, &name).is_ok_and(|p| p.as_str() == name)
-            || SoarParser::parse(Rule::float_constant, &name).is_ok_and(|p| p.as_str() == name)
-        {
-            Some((
-                format!("`{name}` cannot be a production name: it is a number"),
-                format!("start the name with a letter, e.g. `rule-{name}`"),
-            ))
-        } else if name.starts_with(':') {
-            Some((
-                format!("the production has no name: `{name}` is a flag"),
-                "write the name first: `sp {my-rule :o-support (state <s> ...) --> ...}`".into(),
-            ))
-        } else if name == "-->" {
-            Some((
-                "the production has no name and no conditions".into(),
-                "write `sp {my-rule (state <s> ...) --> ...}`".into(),
-            ))
-        } else {
-            None
-        };
-        if let Some((message, help)) = problem {
-            self.diags.push(
-                Diagnostic::error("lang::bad-name", span, message)
-                    .with_label("not a valid name")
-                    .with_help(help),
-            );
-        }
+        check_name(&name, span, self.diags);
         name
     }
 
     fn flag(&mut self, p: &Pair<'_, Rule>) -> Option<Flag> {
-        Some(match p.as_str() {
-            ":o-support" => Flag::OSupport,
-            ":i-support" => Flag::ISupport,
-            ":default" => Flag::Default,
-            ":interrupt" => Flag::Interrupt,
-            ":chunk" => Flag::Chunk,
-            ":template" => Flag::Template,
-            other => {
-                self.diags.push(
-                    Diagnostic::error(
-                        "lang::unknown-flag",
-                        self.span(p),
-                        format!("unknown production flag `{other}`"),
-                    )
-                    .with_label("not a flag Soar knows")
-                    .with_help(
-                        "the flags are :o-support :i-support :default :interrupt :chunk :template",
-                    ),
-                );
-                return None;
-            }
-        })
+        flag_value(p.as_str(), self.span(p), self.diags)
     }
 
     // ------------------------------------------------------------ conditions
@@ -461,89 +442,13 @@ impl<'a> Builder<'a> {
         let inner = p.into_inner().next().expect("constant has one child");
         let s = inner.as_str();
         match inner.as_rule() {
-            Rule::int_constant => match s.parse::<i64>() {
-                Ok(v) => Constant::Int(v),
-                Err(_) => {
-                    self.diags.push(
-                        Diagnostic::error(
-                            "lang::bad-number",
-                            span,
-                            format!("integer `{s}` is too large"),
-                        )
-                        .with_label("does not fit in 64 bits")
-                        .with_help(
-                            "Soar's integers are 64-bit; write a float or a |string| instead",
-                        ),
-                    );
-                    Constant::Int(0)
-                }
-            },
-            Rule::float_constant => match s.parse::<f64>() {
-                Ok(v) if v.is_finite() => Constant::Float(v),
-                _ => {
-                    self.diags.push(
-                        Diagnostic::error(
-                            "lang::bad-number",
-                            span,
-                            format!("floating-point number `{s}` is out of range"),
-                        )
-                        .with_label("too large"),
-                    );
-                    Constant::Float(0.0)
-                }
-            },
+            Rule::int_constant => int_value(s, span, self.diags),
+            Rule::float_constant => float_value(s, span, self.diags),
             Rule::bar_string => Constant::Symbol(unescape(
                 inner.into_inner().next().map(|q| q.as_str()).unwrap_or(""),
             )),
-            _ => self.symbol(s, span),
+            _ => symbol_value(s, span, self.diags),
         }
-    }
-
-    /// A bare symbol, checked the way Soar's lexer reads it.
-    fn symbol(&mut self, s: &str, span: Span) -> Constant {
-        if s.starts_with('<') && !s.ends_with('>') {
-            self.diags.push(
-                Diagnostic::error(
-                    "lang::unclosed-variable",
-                    span,
-                    format!("variable `{s}` has no closing `>`"),
-                )
-                .with_label("missing `>`")
-                .with_help(format!("write `{s}>`")),
-            );
-        } else if s.ends_with('>') && !s.starts_with('<') {
-            self.diags.push(
-                Diagnostic::warning(
-                    "lang::suspicious-constant",
-                    span,
-                    format!(
-                        "suspicious constant `{s}`: it ends with `>` but does not start with `<`"
-                    ),
-                )
-                .with_label("a variable needs `<` too")
-                .with_help(format!("if a variable was meant, write `<{s}`")),
-            );
-        }
-        if is_identifier_like(s) {
-            // Soar's lexer reads a letter followed by digits as an identifier and turns it back
-            // into a constant with the letter in upper case and the number normalised.
-            match s[1..].parse::<u64>() {
-                Ok(n) => {
-                    let letter = s.as_bytes()[0].to_ascii_uppercase() as char;
-                    return Constant::Symbol(format!("{letter}{n}"));
-                }
-                Err(_) => self.diags.push(
-                    Diagnostic::error(
-                        "lang::bad-number",
-                        span,
-                        format!("`{s}` looks like an identifier whose number is too large"),
-                    )
-                    .with_label("number too large")
-                    .with_help("quote it as a string: `|...|`"),
-                ),
-            }
-        }
-        Constant::Symbol(s.to_string())
     }
 
     // ------------------------------------------------------------ actions
@@ -643,12 +548,163 @@ impl<'a> Builder<'a> {
     }
 }
 
+/// Check a production name the way Soar does (it must read as a plain symbol).
+pub(crate) fn check_name(name: &str, span: Span, diags: &mut Vec<Diagnostic>) {
+    let problem = if is_identifier_like(name) {
+        Some((
+            format!("`{name}` cannot be a production name: Soar reads it as an identifier"),
+            format!(
+                "Soar rejects names made of one letter and digits (like `S1`); rename it, e.g. `{name}-rule` or `rule*{name}`"
+            ),
+        ))
+    } else if name.starts_with('<') && name.ends_with('>') {
+        Some((
+            format!("`{name}` cannot be a production name: it is a variable"),
+            "give the production a name first: `sp {my-rule (state <s> ...) --> ...}`".into(),
+        ))
+    } else if SoarParser::parse(Rule::int_constant, name).is_ok_and(|p| p.as_str() == name)
+        || SoarParser::parse(Rule::float_constant, name).is_ok_and(|p| p.as_str() == name)
+    {
+        Some((
+            format!("`{name}` cannot be a production name: it is a number"),
+            format!("start the name with a letter, e.g. `rule-{name}`"),
+        ))
+    } else if name.starts_with(':') {
+        Some((
+            format!("the production has no name: `{name}` is a flag"),
+            "write the name first: `sp {my-rule :o-support (state <s> ...) --> ...}`".into(),
+        ))
+    } else if name == "-->" {
+        Some((
+            "the production has no name and no conditions".into(),
+            "write `sp {my-rule (state <s> ...) --> ...}`".into(),
+        ))
+    } else {
+        None
+    };
+    if let Some((message, help)) = problem {
+        diags.push(
+            Diagnostic::error("lang::bad-name", span, message)
+                .with_label("not a valid name")
+                .with_help(help),
+        );
+    }
+}
+
+/// A production flag (`:o-support`, ...), or a diagnostic for an unknown one.
+pub(crate) fn flag_value(text: &str, span: Span, diags: &mut Vec<Diagnostic>) -> Option<Flag> {
+    Some(match text {
+        ":o-support" => Flag::OSupport,
+        ":i-support" => Flag::ISupport,
+        ":default" => Flag::Default,
+        ":interrupt" => Flag::Interrupt,
+        ":chunk" => Flag::Chunk,
+        ":template" => Flag::Template,
+        other => {
+            diags.push(
+                Diagnostic::error(
+                    "lang::unknown-flag",
+                    span,
+                    format!("unknown production flag `{other}`"),
+                )
+                .with_label("not a flag Soar knows")
+                .with_help(
+                    "the flags are :o-support :i-support :default :interrupt :chunk :template",
+                ),
+            );
+            return None;
+        }
+    })
+}
+
+/// An integer token (64-bit, as in Soar).
+pub(crate) fn int_value(s: &str, span: Span, diags: &mut Vec<Diagnostic>) -> Constant {
+    match s.parse::<i64>() {
+        Ok(v) => Constant::Int(v),
+        Err(_) => {
+            diags.push(
+                Diagnostic::error(
+                    "lang::bad-number",
+                    span,
+                    format!("integer `{s}` is too large"),
+                )
+                .with_label("does not fit in 64 bits")
+                .with_help("Soar's integers are 64-bit; write a float or a |string| instead"),
+            );
+            Constant::Int(0)
+        }
+    }
+}
+
+/// A float token.
+pub(crate) fn float_value(s: &str, span: Span, diags: &mut Vec<Diagnostic>) -> Constant {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() => Constant::Float(v),
+        _ => {
+            diags.push(
+                Diagnostic::error(
+                    "lang::bad-number",
+                    span,
+                    format!("floating-point number `{s}` is out of range"),
+                )
+                .with_label("too large"),
+            );
+            Constant::Float(0.0)
+        }
+    }
+}
+
+/// A bare symbol, checked the way Soar's lexer reads it: `<x` is a variable missing its
+/// `>`; a letter followed by digits is read as an identifier and becomes the constant with
+/// the letter in upper case and the number normalised (`h01` → `H1`).
+pub(crate) fn symbol_value(s: &str, span: Span, diags: &mut Vec<Diagnostic>) -> Constant {
+    if s.starts_with('<') && !s.ends_with('>') {
+        diags.push(
+            Diagnostic::error(
+                "lang::unclosed-variable",
+                span,
+                format!("variable `{s}` has no closing `>`"),
+            )
+            .with_label("missing `>`")
+            .with_help(format!("write `{s}>`")),
+        );
+    } else if s.ends_with('>') && !s.starts_with('<') {
+        diags.push(
+            Diagnostic::warning(
+                "lang::suspicious-constant",
+                span,
+                format!("suspicious constant `{s}`: it ends with `>` but does not start with `<`"),
+            )
+            .with_label("a variable needs `<` too")
+            .with_help(format!("if a variable was meant, write `<{s}`")),
+        );
+    }
+    if is_identifier_like(s) {
+        match s[1..].parse::<u64>() {
+            Ok(n) => {
+                let letter = s.as_bytes()[0].to_ascii_uppercase() as char;
+                return Constant::Symbol(format!("{letter}{n}"));
+            }
+            Err(_) => diags.push(
+                Diagnostic::error(
+                    "lang::bad-number",
+                    span,
+                    format!("`{s}` looks like an identifier whose number is too large"),
+                )
+                .with_label("number too large")
+                .with_help("quote it as a string: `|...|`"),
+            ),
+        }
+    }
+    Constant::Symbol(s.to_string())
+}
+
 /// `<s>` → `s`: variables are stored without their angle brackets.
-fn var_name(s: &str) -> String {
+pub(crate) fn var_name(s: &str) -> String {
     s[1..s.len() - 1].to_string()
 }
 
-fn relation_of(s: &str) -> Relation {
+pub(crate) fn relation_of(s: &str) -> Relation {
     match s {
         "<>" => Relation::Ne,
         "<" => Relation::Lt,
@@ -660,7 +716,7 @@ fn relation_of(s: &str) -> Relation {
     }
 }
 
-fn pref_kind(s: &str) -> PrefKind {
+pub(crate) fn pref_kind(s: &str) -> PrefKind {
     match s {
         "-" => PrefKind::Reject,
         "!" => PrefKind::Require,
@@ -674,7 +730,7 @@ fn pref_kind(s: &str) -> PrefKind {
 }
 
 /// Undo backslash escapes of `|...|` and `"..."` (Soar keeps the escaped character).
-fn unescape(s: &str) -> String {
+pub(crate) fn unescape(s: &str) -> String {
     if !s.contains('\\') {
         return s.to_string();
     }
