@@ -22,13 +22,25 @@ use std::collections::{HashMap, HashSet};
 pub fn check(loaded: &Loaded) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     let mut defined: HashMap<&str, (FileId, Span)> = HashMap::new();
+    // productions with syntax errors are not checked again (one report per mistake)
+    let broken: Vec<(FileId, usize)> = loaded
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| (d.file, d.span.start))
+        .collect();
     for item in &loaded.items {
         match item {
             LoadedItem::Production {
                 production: p,
                 file,
             } => {
-                out.extend(check_production(p, *file));
+                let has_error = broken.iter().any(|&(f, at)| {
+                    f == *file && p.span.start <= at && at < p.span.end.max(p.span.start + 1)
+                });
+                if !has_error {
+                    out.extend(check_production(p, *file));
+                }
                 if let Some((f0, s0)) = defined.insert(&p.name, (*file, p.name_span)) {
                     let (line, _) = loaded.sources.line_col(f0, s0.start);
                     let place = if f0 == *file {
@@ -196,8 +208,9 @@ impl<'p> Checker<'p> {
         }
         let mut ls = Vec::new();
         for ids in &pos {
-            self.constant_id(ids);
-            ls.push(link(ids));
+            if self.constant_id(ids) {
+                ls.push(link(ids));
+            }
         }
         self.connectivity(&ls);
         let mut bound: HashSet<&'p str> = HashSet::new();
@@ -214,7 +227,8 @@ impl<'p> Checker<'p> {
         bound
     }
 
-    fn constant_id(&mut self, ids: &IdConditions) {
+    /// False (and an error) when the identifier field is a constant.
+    fn constant_id(&mut self, ids: &IdConditions) -> bool {
         if let Test::Const(c) = &ids.id {
             self.err(
                 "lang::constant-id",
@@ -226,7 +240,9 @@ impl<'p> Checker<'p> {
                 "constant in the id field",
                 "start the condition with a variable: `(<x> ^attribute value)`".into(),
             );
+            return false;
         }
+        true
     }
 
     /// Every positive condition must be reachable from a `(state <s> ...)` condition: its
@@ -416,7 +432,7 @@ impl<'p> Checker<'p> {
                     "lang::unbound-negated-relation",
                     span,
                     format!("unbound variable `<{v}>` in a relational test of a negated condition"),
-                    "`<{v}>` is bound nowhere outside this negation",
+                    &format!("`<{v}>` is bound nowhere outside this negation"),
                     format!("bind `<{v}>` in a positive condition; inside a negation a relational test needs a value to compare with"),
                 );
             }
@@ -514,7 +530,10 @@ impl<'p> Checker<'p> {
                         c.span,
                         format!("`{}` computes a value and cannot be a stand-alone action", f.name),
                         "stand-alone",
-                        format!("use it as a value, e.g. `(<s> ^result ({} ...))` or `(write ({} ...))`", f.name, f.name),
+                        {
+                            let call = format!("({}{})", f.name, " <arg>".repeat(f.min_args));
+                            format!("use it as a value, e.g. `(<s> ^result {call})` or `(write {call})`")
+                        },
                     ),
                     _ => {}
                 }

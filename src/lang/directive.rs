@@ -272,10 +272,32 @@ impl Directive {
             "decide" => {
                 const U: &str = "write `decide indifferent-selection --first` (or another policy)";
                 let sub = a.next("a sub-command", U)?;
-                if sub.text != "indifferent-selection" {
-                    return Err(unsupported(cmd, sub.span, &format!("decide {}", sub.text)));
+                match sub.text.as_str() {
+                    "indifferent-selection" => indifferent_selection(&mut a)?,
+                    "numeric-indifferent-mode" => {
+                        const N: &str = "write `decide numeric-indifferent-mode --sum` or `--avg`";
+                        let m = a.next("`--sum` or `--avg`", N)?;
+                        let mode = match m.text.as_str() {
+                            "--sum" | "-s" | "sum" => NumericIndifferentMode::Sum,
+                            "--avg" | "-a" | "avg" => NumericIndifferentMode::Avg,
+                            t => {
+                                return Err(err(cmd, m.span, format!("expected `--sum` or `--avg`, found `{t}`"), N));
+                            }
+                        };
+                        a.none_left(N)?;
+                        Directive::IndifferentSelection(IndifferentSelection {
+                            numeric_indifferent_mode: Some(mode),
+                            ..Default::default()
+                        })
+                    }
+                    "set-random-seed" | "srand" => {
+                        const S: &str = "write `decide set-random-seed <seed>`";
+                        let seed = a.number::<u64>("a seed", S)?;
+                        a.none_left(S)?;
+                        Directive::Srand(seed)
+                    }
+                    other => return Err(unsupported(cmd, sub.span, &format!("decide {other}"))),
                 }
-                indifferent_selection(&mut a)?
             }
             "max-elaborations" => {
                 const U: &str = "write `max-elaborations <n>`";

@@ -72,18 +72,21 @@ fn join_alternatives(mut items: Vec<&'static str>) -> String {
     }
 }
 
-/// The token that ends last before `at` (empty at the start).
-fn previous_token(text: &str, at: usize) -> &str {
+/// The last tokens that start before `at`, most recent last (at most `n`).
+fn tokens_before(text: &str, at: usize, n: usize) -> Vec<(usize, &str)> {
     let mut i = 0;
-    let mut last = "";
+    let mut out: Vec<(usize, &str)> = Vec::new();
     while let Some((start, t)) = token_at(text, i) {
         if start >= at {
             break;
         }
-        last = t;
+        if out.len() == n {
+            out.remove(0);
+        }
+        out.push((start, t));
         i = start + t.len().max(1);
     }
-    last
+    out
 }
 
 /// A diagnostic for a pest parse error in `text` (a production body).
@@ -112,7 +115,9 @@ pub(crate) fn describe(e: &Error<Rule>, text: &str, remap: &Remap) -> Diagnostic
     let has = |r: Rule| positives.contains(&r);
     let tok = found.map(|(_, t)| t).unwrap_or("");
 
-    let prev = previous_token(text, at);
+    let before = tokens_before(text, at, 2);
+    let prev = before.last().map(|t| t.1).unwrap_or("");
+    let prev2 = if before.len() == 2 { before[0].1 } else { "" };
     // the common slips first
     if prev == "^" || has(Rule::attr_test) || has(Rule::rhs_path_step) || has(Rule::attr_path) {
         return Diagnostic::error(
@@ -155,7 +160,7 @@ pub(crate) fn describe(e: &Error<Rule>, text: &str, remap: &Remap) -> Diagnostic
         .with_label("not a condition")
         .with_help(help);
     }
-    if has(Rule::id_test) && tok == "^" {
+    if tok == "^" && matches!(prev, "(" | "state" | "impasse") && !has(Rule::rhs_value) {
         return Diagnostic::error(
             "lang::missing-id",
             span,
@@ -163,6 +168,48 @@ pub(crate) fn describe(e: &Error<Rule>, text: &str, remap: &Remap) -> Diagnostic
         )
         .with_label("identifier expected here")
         .with_help("write `(state <s> ^attribute value)` or `(<o> ^attribute value)`");
+    }
+    if tok == "^" && prev2 == "(" && !prev.starts_with('<') && has(Rule::rhs_value) {
+        let (pstart, _) = before[1];
+        let pspan = remap.span(Span::new(pstart, pstart + prev.len()));
+        let d = if super::functions::lookup(prev).is_some() {
+            Diagnostic::error(
+                "lang::bad-action",
+                span,
+                format!("`^` inside the call `({prev} ...)`: a function's arguments are values"),
+            )
+            .with_label("not a value")
+            .with_help(format!("to make a working-memory element write `(<s> ^attribute value)`; to call `{prev}` write `({prev} <value> ...)`"))
+        } else {
+            Diagnostic::error(
+                "lang::bad-action",
+                pspan,
+                format!("an action must start with a variable like `<s>`, found `{prev}`"),
+            )
+            .with_label("not a variable")
+            .with_help(format!("write `(<{prev}> ^attribute value)`; a function call is written `(name arguments...)`"))
+        };
+        return d;
+    }
+    if prev2 == "^" && (has(Rule::rhs_value) || has(Rule::value_make)) {
+        return Diagnostic::error(
+            "lang::missing-value",
+            span,
+            format!("expected a value for `^{prev}`, found {found_text}"),
+        )
+        .with_label("value expected here")
+        .with_help(format!(
+            "every `^attribute` on the right-hand side needs a value, e.g. `^{prev} <x>` or `^{prev} 1`; preferences come after the value"
+        ));
+    }
+    if matches!(prev, "<>" | "<" | ">" | "<=" | ">=" | "=" | "<=>") && !has(Rule::rhs_value) {
+        return Diagnostic::error(
+            "lang::missing-value",
+            span,
+            format!("expected a value to compare with after `{prev}`, found {found_text}"),
+        )
+        .with_label("value expected here")
+        .with_help(format!("write e.g. `{prev} 3` or `{prev} <x>`"));
     }
     if has(Rule::make_action) && !tok.starts_with('<') && tok != "(" {
         return Diagnostic::error(

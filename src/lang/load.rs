@@ -259,7 +259,16 @@ impl Loader {
     /// Parse a file's text and carry out its commands.
     fn run(&mut self, file: FileId, path: &Path, text: String) {
         let (items, diags) = parse_in_file(&text, file);
-        self.loaded.diagnostics.extend(diags);
+        let utf8_reported: Vec<usize> = self
+            .loaded
+            .diagnostics
+            .iter()
+            .filter(|d| d.file == file && d.code == "lang::not-utf8")
+            .map(|d| d.span.start)
+            .collect();
+        self.loaded.diagnostics.extend(diags.into_iter().filter(|d| {
+            !(d.code == "lang::unexpected-character" && utf8_reported.contains(&d.span.start))
+        }));
         let level = self.dirs.len();
         self.dirs
             .push(path.parent().map(Path::to_path_buf).unwrap_or_default());

@@ -146,7 +146,7 @@ fn body_word<'c>(cmd: &'c RawCommand, diags: &mut Vec<Diagnostic>) -> Option<&'c
             None
         }
         2 if cmd.words[1].kind != WordKind::Bare => Some(&cmd.words[1]),
-        2 => {
+        _ if cmd.words[1].kind == WordKind::Bare => {
             diags.push(
                 Diagnostic::error(
                     "lang::missing-body",

@@ -145,9 +145,9 @@ pub(crate) fn prescan(text: &str, span_of: &dyn Fn(usize, usize) -> Span) -> Vec
                         )
                         .with_label(format!("expected `{closer}` here"))
                         .with_help(format!(
-                            "the `{}` at {} is still open; add `{closer}` before this `{}`",
+                            "the `{}` {} is still open; add `{closer}` before this `{}`",
                             open as char,
-                            describe_offset(text, at),
+                            describe_offset(text, at, i),
                             c as char
                         )),
                     );
@@ -259,8 +259,8 @@ pub(crate) fn prescan(text: &str, span_of: &dyn Fn(usize, usize) -> Span) -> Vec
                 )
                 .with_label("second `-->`")
                 .with_help(format!(
-                    "the first `-->` is at {}; remove this one, or close the production with `}}` and start a new `sp {{...}}`",
-                    describe_offset(text, arrows[0])
+                    "the first `-->` is {}; remove this one, or close the production with `}}` and start a new `sp {{...}}`",
+                    describe_offset(text, arrows[0], at)
                 )),
             );
         }
@@ -268,13 +268,14 @@ pub(crate) fn prescan(text: &str, span_of: &dyn Fn(usize, usize) -> Span) -> Vec
     diags
 }
 
-/// "line N of the production" for help texts.
-fn describe_offset(text: &str, at: usize) -> String {
-    let line = text[..at.min(text.len())].matches('\n').count();
-    if line == 0 {
-        "the first line of the production".to_string()
-    } else {
-        format!("line {} of the production", line + 1)
+/// Where `at` stands relative to `from`, for help texts ("earlier on this line",
+/// "2 lines above").
+fn describe_offset(text: &str, at: usize, from: usize) -> String {
+    let (lo, hi) = (at.min(from).min(text.len()), at.max(from).min(text.len()));
+    match text[lo..hi].matches('\n').count() {
+        0 => "earlier on this line".to_string(),
+        1 => "on the line above".to_string(),
+        n => format!("{n} lines above"),
     }
 }
 

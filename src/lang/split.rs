@@ -7,6 +7,7 @@
 
 use super::ast::Span;
 use super::diagnostic::Diagnostic;
+use super::prescan::prescan;
 
 /// How a word was written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -226,7 +227,7 @@ impl<'a> Splitter<'a> {
                         };
                         self.unclosed(at, what, closer, true)
                     }
-                    None => self.unclosed(open, "`{`", "}", true),
+                    None => self.unclosed_body(open, true),
                 }
                 return None;
             }
@@ -267,9 +268,26 @@ impl<'a> Splitter<'a> {
         match string {
             Some((b'|', at)) => self.unclosed(at, "`|`", "|", false),
             Some((_, at)) => self.unclosed(at, "`\"`", "\"", false),
+            None if soar => self.unclosed_body(open, false),
             None => self.unclosed(open, "`{`", "}", false),
         }
         None
+    }
+
+    /// A production body that never closes: often the cause is inside (a `{` closed by `)`),
+    /// and the pre-scan of what was read finds it; otherwise report the body's `{`.
+    fn unclosed_body(&mut self, open: usize, resumed: bool) {
+        let base = open + 1;
+        let inner = prescan(&self.text[base..self.i], &|s, e| {
+            Span::new(base + s, base + e)
+        });
+        let cause = inner
+            .into_iter()
+            .find(|d| d.code == "lang::mismatched" || d.code == "lang::unbalanced");
+        match cause {
+            Some(d) => self.diags.push(d),
+            None => self.unclosed(open, "`{`", "}", resumed),
+        }
     }
 
     /// `"..."` with backslash escapes.
