@@ -523,16 +523,24 @@ impl<'p> Checker<'p> {
                         c.span,
                         format!("`{}` can only be a stand-alone action, not a value", f.name),
                         "used as a value",
-                        format!("write `({} ...)` on its own, outside the `(<id> ^attr ...)`", f.name),
+                        format!(
+                            "write `({} ...)` on its own, outside the `(<id> ^attr ...)`",
+                            f.name
+                        ),
                     ),
                     (Usage::Value, Usage::Action) => self.err(
                         "lang::function-usage",
                         c.span,
-                        format!("`{}` computes a value and cannot be a stand-alone action", f.name),
+                        format!(
+                            "`{}` computes a value and cannot be a stand-alone action",
+                            f.name
+                        ),
                         "stand-alone",
                         {
                             let call = format!("({}{})", f.name, " <arg>".repeat(f.min_args));
-                            format!("use it as a value, e.g. `(<s> ^result {call})` or `(write {call})`")
+                            format!(
+                                "use it as a value, e.g. `(<s> ^result {call})` or `(write {call})`"
+                            )
                         },
                     ),
                     _ => {}

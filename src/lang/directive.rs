@@ -281,7 +281,12 @@ impl Directive {
                             "--sum" | "-s" | "sum" => NumericIndifferentMode::Sum,
                             "--avg" | "-a" | "avg" => NumericIndifferentMode::Avg,
                             t => {
-                                return Err(err(cmd, m.span, format!("expected `--sum` or `--avg`, found `{t}`"), N));
+                                return Err(err(
+                                    cmd,
+                                    m.span,
+                                    format!("expected `--sum` or `--avg`, found `{t}`"),
+                                    N,
+                                ));
                             }
                         };
                         a.none_left(N)?;

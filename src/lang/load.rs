@@ -266,9 +266,11 @@ impl Loader {
             .filter(|d| d.file == file && d.code == "lang::not-utf8")
             .map(|d| d.span.start)
             .collect();
-        self.loaded.diagnostics.extend(diags.into_iter().filter(|d| {
-            !(d.code == "lang::unexpected-character" && utf8_reported.contains(&d.span.start))
-        }));
+        self.loaded
+            .diagnostics
+            .extend(diags.into_iter().filter(|d| {
+                !(d.code == "lang::unexpected-character" && utf8_reported.contains(&d.span.start))
+            }));
         let level = self.dirs.len();
         self.dirs
             .push(path.parent().map(Path::to_path_buf).unwrap_or_default());

@@ -11,18 +11,53 @@ use super::diagnostic::Diagnostic;
 /// Deepest nesting of `(` and `{` accepted (keeps the recursive grammar far from the stack limit).
 pub(crate) const MAX_DEPTH: usize = 64;
 
+/// Byte classes: bit 0 = constituent, bit 1 = blank, bit 2 = punctuation.
+const CLASS: [u8; 256] = {
+    let mut t = [0u8; 256];
+    let mut c = 0;
+    while c < 256 {
+        let b = c as u8;
+        if b.is_ascii_alphanumeric() {
+            t[c] |= 1;
+        }
+        c += 1;
+    }
+    let extra = b"$%&*+-/:<=>?_@";
+    let mut i = 0;
+    while i < extra.len() {
+        t[extra[i] as usize] |= 1;
+        i += 1;
+    }
+    let blank = b" \t\r\n\x0b\x0c;";
+    let mut i = 0;
+    while i < blank.len() {
+        t[blank[i] as usize] |= 2;
+        i += 1;
+    }
+    let punct = b"()^{}.,~!";
+    let mut i = 0;
+    while i < punct.len() {
+        t[punct[i] as usize] |= 4;
+        i += 1;
+    }
+    t
+};
+
 /// Soar's constituent characters: letters, digits and `$%&*+-/:<=>?_@`.
+#[inline]
 pub(crate) fn is_constituent(c: u8) -> bool {
-    c.is_ascii_alphanumeric() || b"$%&*+-/:<=>?_@".contains(&c)
+    CLASS[c as usize] & 1 != 0
 }
 
 /// Characters with a meaning of their own in a production.
+#[inline]
 fn is_punct(c: u8) -> bool {
-    b"()^{}.,~!".contains(&c)
+    CLASS[c as usize] & 4 != 0
 }
 
+#[inline]
 fn is_blank(c: u8) -> bool {
-    matches!(c, b' ' | b'\t' | b'\r' | b'\n' | 0x0b | 0x0c | b';')
+    CLASS[c as usize] & 2 != 0
 }
 
 /// The token that starts at `at` (after blanks and comments), as written, for messages
