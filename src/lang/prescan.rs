@@ -11,18 +11,53 @@ use super::diagnostic::Diagnostic;
 /// Deepest nesting of `(` and `{` accepted (keeps the recursive grammar far from the stack limit).
 pub(crate) const MAX_DEPTH: usize = 64;
 
+/// Byte classes: bit 0 = constituent, bit 1 = blank, bit 2 = punctuation.
+const CLASS: [u8; 256] = {
+    let mut t = [0u8; 256];
+    let mut c = 0;
+    while c < 256 {
+        let b = c as u8;
+        if b.is_ascii_alphanumeric() {
+            t[c] |= 1;
+        }
+        c += 1;
+    }
+    let extra = b"$%&*+-/:<=>?_@";
+    let mut i = 0;
+    while i < extra.len() {
+        t[extra[i] as usize] |= 1;
+        i += 1;
+    }
+    let blank = b" \t\r\n\x0b\x0c;";
+    let mut i = 0;
+    while i < blank.len() {
+        t[blank[i] as usize] |= 2;
+        i += 1;
+    }
+    let punct = b"()^{}.,~!";
+    let mut i = 0;
+    while i < punct.len() {
+        t[punct[i] as usize] |= 4;
+        i += 1;
+    }
+    t
+};
+
 /// Soar's constituent characters: letters, digits and `$%&*+-/:<=>?_@`.
+#[inline]
 pub(crate) fn is_constituent(c: u8) -> bool {
-    c.is_ascii_alphanumeric() || b"$%&*+-/:<=>?_@".contains(&c)
+    CLASS[c as usize] & 1 != 0
 }
 
 /// Characters with a meaning of their own in a production.
+#[inline]
 fn is_punct(c: u8) -> bool {
-    b"()^{}.,~!".contains(&c)
+    CLASS[c as usize] & 4 != 0
 }
 
+#[inline]
 fn is_blank(c: u8) -> bool {
-    matches!(c, b' ' | b'\t' | b'\r' | b'\n' | 0x0b | 0x0c | b';')
+    CLASS[c as usize] & 2 != 0
 }
 
 /// The token that starts at `at` (after blanks and comments), as written, for messages
@@ -145,9 +180,9 @@ pub(crate) fn prescan(text: &str, span_of: &dyn Fn(usize, usize) -> Span) -> Vec
                         )
                         .with_label(format!("expected `{closer}` here"))
                         .with_help(format!(
-                            "the `{}` at {} is still open; add `{closer}` before this `{}`",
+                            "the `{}` {} is still open; add `{closer}` before this `{}`",
                             open as char,
-                            describe_offset(text, at),
+                            describe_offset(text, at, i),
                             c as char
                         )),
                     );
@@ -259,8 +294,8 @@ pub(crate) fn prescan(text: &str, span_of: &dyn Fn(usize, usize) -> Span) -> Vec
                 )
                 .with_label("second `-->`")
                 .with_help(format!(
-                    "the first `-->` is at {}; remove this one, or close the production with `}}` and start a new `sp {{...}}`",
-                    describe_offset(text, arrows[0])
+                    "the first `-->` is {}; remove this one, or close the production with `}}` and start a new `sp {{...}}`",
+                    describe_offset(text, arrows[0], at)
                 )),
             );
         }
@@ -268,13 +303,14 @@ pub(crate) fn prescan(text: &str, span_of: &dyn Fn(usize, usize) -> Span) -> Vec
     diags
 }
 
-/// "line N of the production" for help texts.
-fn describe_offset(text: &str, at: usize) -> String {
-    let line = text[..at.min(text.len())].matches('\n').count();
-    if line == 0 {
-        "the first line of the production".to_string()
-    } else {
-        format!("line {} of the production", line + 1)
+/// Where `at` stands relative to `from`, for help texts ("earlier on this line",
+/// "2 lines above").
+fn describe_offset(text: &str, at: usize, from: usize) -> String {
+    let (lo, hi) = (at.min(from).min(text.len()), at.max(from).min(text.len()));
+    match text[lo..hi].matches('\n').count() {
+        0 => "earlier on this line".to_string(),
+        1 => "on the line above".to_string(),
+        n => format!("{n} lines above"),
     }
 }
 
