@@ -11,6 +11,7 @@
 //! [`naive::NaiveMatcher`], a brute-force specification used by the differential tests.
 
 mod alpha;
+pub mod bench;
 mod beta;
 mod build;
 pub mod compile;
@@ -78,7 +79,11 @@ pub struct Ctx<'a> {
 impl<'a> Ctx<'a> {
     /// A view of working memory.
     pub fn new(wm: &'a WorkingMemory, syms: &'a Symbols) -> Ctx<'a> {
-        Ctx { wm, syms, hide: None }
+        Ctx {
+            wm,
+            syms,
+            hide: None,
+        }
     }
 }
 
