@@ -98,7 +98,7 @@ fn simulate(args: &SimulateArgs) -> Result<(), HrtaError> {
 
 /// Write an output file; failures are runtime errors (exit 1).
 pub fn write(path: &Path, text: &str) -> Result<(), HrtaError> {
-    std::fs::write(path, text).map_err(|source| HrtaError::Io {
+    std::fs::write(path, text).map_err(|source| HrtaError::Write {
         path: path.to_path_buf(),
         source,
     })

@@ -66,11 +66,20 @@ pub enum HrtaError {
     /// An option given on the command line or to the library is out of range.
     #[error("{0}")]
     Usage(String),
+    /// An output file could not be written (a runtime failure, not bad input).
+    #[error("{}: cannot write the file: {source}", path.display())]
+    Write {
+        /// The file that was to be written.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
 }
 
 impl HrtaError {
-    /// True for errors caused by the user's input (exit code 2 in the CLI).
+    /// True for errors caused by the user's input (exit code 2 in the CLI); false for
+    /// runtime failures such as an output file that cannot be written (exit code 1).
     pub fn is_input_error(&self) -> bool {
-        !matches!(self, HrtaError::Io { .. })
+        !matches!(self, HrtaError::Write { .. })
     }
 }

@@ -32,8 +32,18 @@ pub fn load(path: &Path) -> Result<Workplace, HrtaError> {
 }
 
 /// Check a workplace given as text; `path` names it in messages and anchors a relative
-/// `layout = "..."` reference.
+/// `layout = "..."` reference, which is read from disk.
 pub fn parse(text: &str, path: &Path) -> Result<Workplace, HrtaError> {
+    parse_with(text, path, &|p: &Path| std::fs::read_to_string(p))
+}
+
+/// Like [`parse`], reading a referenced layout file with `read_layout` (so that embedded
+/// examples and tests need no files).
+pub fn parse_with(
+    text: &str,
+    path: &Path,
+    read_layout: &dyn Fn(&Path) -> std::io::Result<String>,
+) -> Result<Workplace, HrtaError> {
     let mut doc: FileDoc = from_toml(text, path)?;
     let mut layout_src: Option<(PathBuf, String)> = None;
     if let Some(rel) = doc.layout.clone() {
@@ -47,12 +57,9 @@ pub fn parse(text: &str, path: &Path) -> Result<Workplace, HrtaError> {
             ));
         }
         let lpath = path.parent().unwrap_or(Path::new(".")).join(&rel);
-        let ltext = read(&lpath).map_err(|e| match e {
-            HrtaError::Io { source, .. } => HrtaError::Invalid {
-                at: locate(path, text, &here.key("layout")),
-                message: format!("cannot read layout file {}: {source}", lpath.display()),
-            },
-            other => other,
+        let ltext = read_layout(&lpath).map_err(|source| HrtaError::Invalid {
+            at: locate(path, text, &here.key("layout")),
+            message: format!("cannot read layout file {}: {source}", lpath.display()),
         })?;
         let ldoc: FileDoc = from_toml(&ltext, &lpath)?;
         if let Some(k) = work_keys_present(&ldoc).first() {

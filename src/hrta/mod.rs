@@ -28,6 +28,7 @@ pub mod allocation;
 pub mod bench;
 pub mod destination;
 pub mod error;
+pub mod examples;
 pub mod file;
 pub mod fitness;
 pub mod geom;

@@ -171,21 +171,26 @@ impl Simulator<'_> {
         let obj = &wp.objects[o];
         let n = wp.objects.len();
         match (cat, obj.kind) {
-            (Category::Pick, ObjectKind::Tool) => st.tools[o] = Loc::Held(a as u16),
+            (Category::Pick, ObjectKind::Tool) => st.tools[o] = Loc::Held(a as u16, Vec2::zeros()),
             (Category::Place, ObjectKind::Tool) => st.tools[o] = Loc::Home,
             (Category::Pick, ObjectKind::Part) => st.parts[a * n + o] += 1,
             (Category::Place, ObjectKind::Part) => {
                 st.parts[a * n + o] = st.parts[a * n + o].saturating_sub(1);
             }
             (Category::Pick, ObjectKind::Container) => {
-                st.containers[obj.container.unwrap_or(0)] = Loc::Held(a as u16);
+                let c = obj.container.unwrap_or(0);
+                let off = match wp.containers[c].half {
+                    Some(_) => st.container_center(wp, c) - st.agents[a].pos,
+                    None => Vec2::zeros(),
+                };
+                st.containers[c] = Loc::Held(a as u16, off);
             }
             (Category::Place, ObjectKind::Container) => {
                 st.containers[obj.container.unwrap_or(0)] = Loc::Home;
             }
             (Category::Handle, ObjectKind::Container) => {
                 let c = obj.container.unwrap_or(0);
-                if st.containers[c] == Loc::Held(a as u16) {
+                if matches!(st.containers[c], Loc::Held(x, _) if x as usize == a) {
                     // A handled container is coupled to the car, like a trolley docked to
                     // the line: it travels with it from now on.
                     let k = wp.mounts[mount].car;
@@ -249,8 +254,8 @@ impl Simulator<'_> {
                 let obj = &wp.objects[o];
                 if skill.destination == Destination::HolderOf && obj.kind == ObjectKind::Tool {
                     match st.tools[o] {
-                        Loc::Held(x) if x as usize == a => return here,
-                        Loc::Held(_) => return Resolved::Blocked,
+                        Loc::Held(x, _) if x as usize == a => return here,
+                        Loc::Held(..) => return Resolved::Blocked,
                         _ => {}
                     }
                 }
@@ -271,7 +276,7 @@ impl Simulator<'_> {
                     return self.container_goal(a, st, parent);
                 }
                 let goal = match k.access {
-                    Some(acc) => k.center + acc,
+                    Some(acc) => self.push_out(a, st, k.center + acc),
                     None => self.reach_goal(a, st, k.center, k.half.unwrap_or(Vec2::zeros())),
                 };
                 Resolved::Go(Waypoint {
@@ -305,7 +310,7 @@ impl Simulator<'_> {
         }
         let center = st.container_center(wp, k);
         let local = match wp.containers[k].access {
-            Some(acc) => acc,
+            Some(acc) => self.push_out(a, st, center + acc) - center,
             None => {
                 let half = wp.containers[k].half.unwrap_or(Vec2::zeros());
                 self.reach_goal(a, st, center, half) - center
@@ -343,9 +348,10 @@ impl Simulator<'_> {
         let k = mount.car;
         let shift = st.shifts[k];
         if let Some(stand) = mount.stand {
+            // A bigger body stands a little further out than the one the point was set for.
             return Waypoint {
                 frame: Frame::Car(k as u16),
-                local: stand,
+                local: self.push_out(a, st, shift + stand) - shift,
             };
         }
         let at = shift + mount.at;

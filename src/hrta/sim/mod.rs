@@ -182,15 +182,17 @@ impl<'w> Simulator<'w> {
                 end = EndReason::Finished;
                 break;
             }
-            let stuck = st.agents.iter().all(|g| {
-                matches!(
-                    g.phase,
-                    Phase::Done | Phase::WaitPrecedence | Phase::WaitResource
-                )
-            });
-            if stuck {
-                end = EndReason::Deadlock;
-                break;
+            if all_waiting(st) {
+                // An agent earlier in this pass may have waited for a task that a later one
+                // finished in the same pass: give every agent one more look first.
+                for i in 0..st.order.len() {
+                    let a = st.order[i];
+                    self.job(a, alloc, st, rec);
+                }
+                if all_waiting(st) {
+                    end = EndReason::Deadlock;
+                    break;
+                }
             }
         }
         self.outcome(st, end, steps)
@@ -249,6 +251,16 @@ pub fn fixed_obstacles(wp: &Workplace) -> Vec<ConvexPolygon> {
         }
     }
     v
+}
+
+/// True when every unfinished agent waits for another: nothing can change any more.
+fn all_waiting(st: &SimState) -> bool {
+    st.agents.iter().all(|g| {
+        matches!(
+            g.phase,
+            Phase::Done | Phase::WaitPrecedence | Phase::WaitResource
+        )
+    })
 }
 
 /// True when agent kind `a` evades agent kind `b` (workers have primacy over robots).

@@ -31,8 +31,9 @@ pub enum Phase {
 pub enum Loc {
     /// In its home container (a tool) or at its initial place (a container).
     Home,
-    /// Carried by agent `a`.
-    Held(u16),
+    /// Carried by agent `a`, at an offset from its centre (a trolley stays in front of
+    /// whoever pushes it; tools and compartments sit at the centre).
+    Held(u16, Vec2),
     /// Coupled to car `k` at an offset from its origin.
     Car(u16, Vec2),
 }
@@ -197,7 +198,7 @@ impl SimState {
                 }
                 None => wp.containers[c].center,
             },
-            Loc::Held(a) => self.agents[a as usize].pos,
+            Loc::Held(a, off) => self.agents[a as usize].pos + off,
             Loc::Car(k, off) => self.shifts[k as usize] + off,
         }
     }
@@ -207,7 +208,7 @@ impl SimState {
         let mut k = c;
         loop {
             match self.containers[k] {
-                Loc::Held(a) => return Some(a as usize),
+                Loc::Held(a, _) => return Some(a as usize),
                 Loc::Car(..) => return None,
                 Loc::Home => k = wp.containers[k].parent?,
             }
@@ -220,7 +221,7 @@ impl SimState {
         loop {
             match self.containers[k] {
                 Loc::Car(..) => return true,
-                Loc::Held(_) => return false,
+                Loc::Held(..) => return false,
                 Loc::Home => match wp.containers[k].parent {
                     Some(p) => k = p,
                     None => return false,

@@ -1,0 +1,44 @@
+//! Criterion benchmarks of the human-robot simulation: one 60 s cycle of the six-task
+//! workplace with worker and robot (the optimizer's fitness call), the validated worker-alone
+//! workplace, and a path query around the car.
+
+use cognicell::hrta::examples::example;
+use cognicell::hrta::geom::v2;
+use cognicell::hrta::nav::NavScratch;
+use cognicell::hrta::{SimState, Simulator};
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+fn simulate(c: &mut Criterion) {
+    for file in ["golf7-6tasks.toml", "golf7.toml"] {
+        let wp = example(file).expect("embedded example loads");
+        let alloc = wp
+            .default_allocation
+            .clone()
+            .expect("example has an allocation");
+        let sim = Simulator::new(&wp);
+        let mut st = SimState::new(&wp);
+        c.bench_function(&format!("hrta simulate {file}"), |b| {
+            b.iter(|| black_box(sim.run(&alloc, &mut st)))
+        });
+    }
+}
+
+fn plan(c: &mut Criterion) {
+    let wp = example("golf7.toml").expect("embedded example loads");
+    let sim = Simulator::new(&wp);
+    let shifts = [wp.cars[0].origin];
+    let mut sc = NavScratch::default();
+    let mut path = Vec::new();
+    c.bench_function("hrta path around the car", |b| {
+        b.iter(|| {
+            black_box(
+                sim.nav(0)
+                    .plan(v2(-2.8, -1.3), v2(2.8, 1.3), &shifts, &mut sc, &mut path),
+            )
+        })
+    });
+}
+
+criterion_group!(benches, simulate, plan);
+criterion_main!(benches);
