@@ -195,3 +195,29 @@ fn a_work_description_can_name_its_layout_file() {
         "{err}"
     );
 }
+
+#[test]
+fn robot_times_default_to_the_workers_and_can_be_overridden() {
+    let text = with(
+        "time_s = 3.0",
+        "time_s = 3.0\n  repetitions = 2\n  robot_time_s = 2.5",
+    );
+    let text = text.replacen(
+        "mtm = \"VA\"",
+        "mtm = \"VA\"\n  robot_mtm = [\"VA\", \"VA\"]",
+        1,
+    );
+    let wp = parse(&text, Path::new("ok.toml")).unwrap();
+    let pick = &wp.tasks[0].skills[0];
+    assert_eq!(pick.time_s[0], pick.time_s[1], "equal by default");
+    assert_eq!(
+        wp.tasks[0].skills[1].time_s,
+        [6.0, 5.0],
+        "repetitions apply to both"
+    );
+    let look = &wp.tasks[1].skills[0];
+    assert!((look.time_s[1] - 2.0 * look.time_s[0]).abs() < 1e-12);
+    let capable = with("mtm = \"VA\"", "mtm = \"VA\"\n  robot = false");
+    let wp = parse(&capable, Path::new("ok.toml")).unwrap();
+    assert!(wp.tasks[0].robot_ok && !wp.tasks[1].robot_ok);
+}
