@@ -5,6 +5,8 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod graph;
+
 /// cognicell: a cognitive control unit for human-robot assembly cells.
 #[derive(Parser, Debug)]
 #[command(name = "cognicell", version, about)]
@@ -19,6 +21,8 @@ pub struct Cli {
 pub enum Command {
     /// Print the version and the built-in knowledge levels.
     Version,
+    /// Draw a product's assembly state graph (DOT or SVG), or count it (`graph stats`).
+    Graph(graph::GraphArgs),
 }
 
 /// Parse the process arguments, run the command and return its exit code.
@@ -36,5 +40,6 @@ pub fn main() -> ExitCode {
             println!("cognicell {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
+        Command::Graph(args) => graph::run(&args),
     }
 }

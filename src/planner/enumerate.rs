@@ -1,0 +1,257 @@
+//! Counting the states and edges of a state graph by enumeration, without storing it.
+//!
+//! Three methods, chosen by [`Method::Auto`] from the product size and the rules:
+//! - **closure** (basic rule only): a set of components is a reachable state exactly when
+//!   every member's bottom neighbours are members (place them bottom-up), so every subset
+//!   is tested independently, in parallel chunks, with no visited set at all;
+//! - **bitmap** (any hard criteria, n ≤ 32): a forward sweep over states in increasing
+//!   numeric order with a dense visited bit-vector of 2^n bits (2 MB for n = 24); adding a
+//!   component only increases the number, so every predecessor is swept first;
+//! - **layers** (any n): breadth-first by number of placed components, each layer sorted
+//!   and deduplicated, keeping two layers in memory.
+//!
+//! Edges are counted per state as the popcount of the set of enabled components.
+
+use super::bits::{Bits, StateSet};
+use super::criteria::Criteria;
+use super::error::PlanError;
+use super::model::StepModel;
+use crate::cell::Product;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::time::Instant;
+
+/// How to enumerate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Method {
+    /// Closure for the basic rule and n ≤ 30, bitmap with hard criteria and n ≤ 30, else layers.
+    Auto,
+    /// Test every subset for support closure (basic rule only, n ≤ 40).
+    Closure,
+    /// Forward sweep with a dense visited bit-vector (n ≤ 32).
+    Bitmap,
+    /// Layer-by-layer breadth-first sweep.
+    Layers,
+}
+
+/// Limits for [`enumerate`].
+#[derive(Clone, Copy, Debug)]
+pub struct EnumerateOptions {
+    /// The method.
+    pub method: Method,
+    /// Stop with an error beyond this many states (layers method).
+    pub max_states: u64,
+}
+
+impl Default for EnumerateOptions {
+    fn default() -> Self {
+        EnumerateOptions {
+            method: Method::Auto,
+            max_states: 200_000_000,
+        }
+    }
+}
+
+/// What an enumeration found.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GraphStats {
+    /// The product's name.
+    pub product: String,
+    /// Its number of components.
+    pub components: usize,
+    /// The criteria's name.
+    pub criteria: String,
+    /// States reachable from the empty state (including the empty and the full state).
+    pub states: u64,
+    /// Edges (assembly steps) between them.
+    pub edges: u64,
+    /// States per number of placed components, from 0 to n.
+    pub layers: Vec<u64>,
+    /// The method used: `closure`, `bitmap` or `layers`.
+    pub method: String,
+    /// Wall-clock time of the enumeration.
+    pub seconds: f64,
+    /// Peak bytes of the enumeration's own data (visited set, layers, counters).
+    pub peak_bytes: u64,
+}
+
+/// Count the states and edges of `product`'s graph under `criteria` (hard criteria remove
+/// edges; soft ones do not matter here).
+pub fn enumerate(
+    product: &Product,
+    criteria: &Criteria,
+    options: &EnumerateOptions,
+) -> Result<GraphStats, PlanError> {
+    let n = product.len();
+    let method = match options.method {
+        Method::Auto if n <= 30 && !criteria.has_hard() => Method::Closure,
+        Method::Auto if n <= 30 => Method::Bitmap,
+        Method::Auto => Method::Layers,
+        m => m,
+    };
+    let start = Instant::now();
+    let (states, edges, layers, peak_bytes) = match method {
+        Method::Closure if n <= 40 && !criteria.has_hard() => {
+            closure(&StepModel::<u64>::new(product, criteria)?)
+        }
+        Method::Closure => {
+            return Err(PlanError::TooManyStates {
+                limit: 1 << 40,
+                found: 0,
+                hint: "the closure method needs the basic rule only and at most 40 components",
+            });
+        }
+        Method::Bitmap if n <= 32 => bitmap(&StepModel::<u64>::new(product, criteria)?),
+        Method::Bitmap => {
+            return Err(PlanError::TooManyStates {
+                limit: 1 << 32,
+                found: 0,
+                hint: "the bitmap method needs at most 32 components; use layers",
+            });
+        }
+        _ => match n {
+            0..=64 => layers(
+                &StepModel::<u64>::new(product, criteria)?,
+                options.max_states,
+            )?,
+            65..=128 => layers(
+                &StepModel::<Bits<2>>::new(product, criteria)?,
+                options.max_states,
+            )?,
+            129..=256 => layers(
+                &StepModel::<Bits<4>>::new(product, criteria)?,
+                options.max_states,
+            )?,
+            _ => layers(
+                &StepModel::<Bits<8>>::new(product, criteria)?,
+                options.max_states,
+            )?,
+        },
+    };
+    Ok(GraphStats {
+        product: product.name().to_string(),
+        components: n,
+        criteria: criteria.name.clone(),
+        states,
+        edges,
+        layers,
+        method: format!("{method:?}").to_lowercase(),
+        seconds: start.elapsed().as_secs_f64(),
+        peak_bytes,
+    })
+}
+
+type Counts = (u64, u64, Vec<u64>, u64);
+
+/// Number of enabled (and allowed) successors of `s`.
+#[inline]
+fn out_degree<S: StateSet>(m: &StepModel<S>, s: S) -> u64 {
+    let cand = m.candidates(s);
+    if !m.has_hard {
+        return u64::from(cand.count());
+    }
+    let mut d = 0;
+    cand.for_each(|c| d += u64::from(m.rate(s, c).is_some()));
+    d
+}
+
+fn closure(m: &StepModel<u64>) -> Counts {
+    let n = m.n;
+    let total: u64 = 1 << n;
+    let chunk: u64 = 1 << 16.min(n);
+    let per_chunk = |k: u64| {
+        let mut layers = vec![0u64; n + 1];
+        let mut edges = 0u64;
+        for s in k * chunk..(k + 1) * chunk {
+            if m.support_closed(s) {
+                layers[s.count_ones() as usize] += 1;
+                edges += out_degree(m, s);
+            }
+        }
+        (layers, edges)
+    };
+    let (layers, edges) = (0..total / chunk).into_par_iter().map(per_chunk).reduce(
+        || (vec![0u64; n + 1], 0),
+        |(mut la, ea), (lb, eb)| {
+            la.iter_mut().zip(&lb).for_each(|(a, b)| *a += b);
+            (la, ea + eb)
+        },
+    );
+    let peak = (rayon::current_num_threads() * (n + 2) * 8) as u64;
+    (layers.iter().sum(), edges, layers, peak)
+}
+
+fn bitmap(m: &StepModel<u64>) -> Counts {
+    let n = m.n;
+    let words = ((1u64 << n) / 64).max(1) as usize;
+    let mut visited = vec![0u64; words];
+    visited[0] = 1;
+    let mut layers = vec![0u64; n + 1];
+    let mut edges = 0u64;
+    for w in 0..words {
+        let mut done = 0u64;
+        loop {
+            let pending = visited[w] & !done;
+            if pending == 0 {
+                break;
+            }
+            let i = pending.trailing_zeros();
+            done |= 1 << i;
+            let s = (w as u64) << 6 | u64::from(i);
+            layers[s.count_ones() as usize] += 1;
+            let cand = m.candidates(s);
+            let mut mark = |c: usize| {
+                let t = s | (1 << c);
+                visited[(t >> 6) as usize] |= 1 << (t & 63);
+                edges += 1;
+            };
+            if m.has_hard {
+                cand.for_each(|c| {
+                    if m.rate(s, c).is_some() {
+                        mark(c)
+                    }
+                });
+            } else {
+                cand.for_each(&mut mark);
+            }
+        }
+    }
+    let peak = (words * 8 + (n + 1) * 8) as u64;
+    (layers.iter().sum(), edges, layers, peak)
+}
+
+fn layers<S: StateSet>(m: &StepModel<S>, max_states: u64) -> Result<Counts, PlanError> {
+    let size = std::mem::size_of::<S>() as u64;
+    let mut layer: Vec<S> = vec![S::empty()];
+    let (mut states, mut edges, mut peak) = (0u64, 0u64, 0u64);
+    let mut counts = Vec::with_capacity(m.n + 1);
+    loop {
+        states += layer.len() as u64;
+        counts.push(layer.len() as u64);
+        if states > max_states {
+            return Err(PlanError::TooManyStates {
+                limit: max_states,
+                found: states,
+                hint: "the graph is too large to enumerate",
+            });
+        }
+        let mut next: Vec<S> = Vec::new();
+        for &s in &layer {
+            m.candidates(s).for_each(|c| {
+                if !m.has_hard || m.rate(s, c).is_some() {
+                    next.push(s.with(c));
+                    edges += 1;
+                }
+            });
+            peak = peak.max((layer.capacity() + next.capacity()) as u64 * size);
+        }
+        if next.is_empty() {
+            break;
+        }
+        next.sort_unstable();
+        next.dedup();
+        layer = next;
+    }
+    counts.resize(m.n + 1, 0);
+    Ok((states, edges, counts, peak))
+}

@@ -1,0 +1,349 @@
+//! Exact cost-to-go tables from a backward pass over all support-closed states.
+//!
+//! For every state s and previous agent a the table holds the *key* of the best maximal
+//! continuation: `deficit * M + cost`, where the deficit is the number of components a
+//! continuation leaves unplaced (non-zero only at dead ends made by hard criteria) and M
+//! exceeds any path cost. Minimising the key therefore maximises the reachable progress
+//! first and minimises the cost second, and the backward pass is a plain shortest-path
+//! recursion: key(s) = min over allowed steps c of cost(s, c) + key(s + c), and
+//! key(s) = (n − |s|)·M when no step is allowed.
+//!
+//! Two layouts: *dense* (n ≤ 32, one cell per integer 0..2^n, the state is the index) and
+//! *sparse* (a hash index over the support-closed states, enumerated layer by layer).
+//! Cells are `u16` when the largest key fits, `u32` otherwise.
+
+use super::bits::StateSet;
+use super::error::PlanError;
+use super::model::{Agent, StepModel};
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+use std::sync::atomic::Ordering::Relaxed;
+use std::sync::atomic::{AtomicU16, AtomicU32};
+
+/// A small multiplicative hasher for bitset keys (std's SipHash is slow for them).
+#[derive(Default, Clone, Copy)]
+pub(crate) struct FastHasher(u64);
+
+impl Hasher for FastHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_u32(&mut self, v: u32) {
+        self.write_u64(u64::from(v));
+    }
+    fn write_u16(&mut self, v: u16) {
+        self.write_u64(u64::from(v));
+    }
+    fn write_u8(&mut self, v: u8) {
+        self.write_u64(u64::from(v));
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+}
+
+/// Hash maps keyed by states.
+pub(crate) type FastMap<K, V> = HashMap<K, V, BuildHasherDefault<FastHasher>>;
+
+/// One table cell. Cells are atomics so that the dense backward pass can fill disjoint
+/// chunks of one table from several threads while reading finished chunks; relaxed loads
+/// and stores compile to plain moves.
+trait Cell: Send + Sync + Sized {
+    fn zeroed(len: usize) -> Vec<Self>;
+    fn get(&self) -> u64;
+    fn put(&self, v: u64);
+}
+
+impl Cell for AtomicU16 {
+    fn zeroed(len: usize) -> Vec<Self> {
+        (0..len).map(|_| AtomicU16::new(0)).collect()
+    }
+    #[inline]
+    fn get(&self) -> u64 {
+        u64::from(AtomicU16::load(self, Relaxed))
+    }
+    #[inline]
+    fn put(&self, v: u64) {
+        AtomicU16::store(self, v as u16, Relaxed)
+    }
+}
+
+impl Cell for AtomicU32 {
+    fn zeroed(len: usize) -> Vec<Self> {
+        (0..len).map(|_| AtomicU32::new(0)).collect()
+    }
+    #[inline]
+    fn get(&self) -> u64 {
+        u64::from(AtomicU32::load(self, Relaxed))
+    }
+    #[inline]
+    fn put(&self, v: u64) {
+        AtomicU32::store(self, v as u32, Relaxed)
+    }
+}
+
+/// Table cells of the narrowest width that holds every key.
+#[derive(Debug)]
+pub(crate) enum Cells {
+    U16(Vec<AtomicU16>),
+    U32(Vec<AtomicU32>),
+}
+
+impl Cells {
+    fn new(len: usize, max_key: u64) -> Cells {
+        if max_key < u64::from(u16::MAX) {
+            Cells::U16(AtomicU16::zeroed(len))
+        } else {
+            Cells::U32(AtomicU32::zeroed(len))
+        }
+    }
+    #[inline]
+    fn get(&self, i: usize) -> u64 {
+        match self {
+            Cells::U16(v) => Cell::get(&v[i]),
+            Cells::U32(v) => Cell::get(&v[i]),
+        }
+    }
+    #[inline]
+    fn set(&self, i: usize, value: u64) {
+        match self {
+            Cells::U16(v) => v[i].put(value),
+            Cells::U32(v) => v[i].put(value),
+        }
+    }
+    fn bytes(&self) -> u64 {
+        match self {
+            Cells::U16(v) => v.len() as u64 * 2,
+            Cells::U32(v) => v.len() as u64 * 4,
+        }
+    }
+}
+
+/// How states map to table rows.
+#[derive(Debug)]
+enum Index<S> {
+    Dense,
+    Sparse(FastMap<S, u32>),
+}
+
+/// Exact keys per state and previous agent.
+#[derive(Debug)]
+pub(crate) struct Tables<S> {
+    index: Index<S>,
+    /// One table when there is no changeover criterion, else one per previous agent.
+    keys: Vec<Cells>,
+    n: usize,
+    /// Rows (states covered).
+    pub rows: u64,
+    /// Bytes of tables and index.
+    pub bytes: u64,
+}
+
+/// The largest key: every component missing and the most expensive path.
+pub(crate) fn max_key<S: StateSet>(m: &StepModel<S>) -> Result<u64, PlanError> {
+    let scale = u128::from(m.deficit_scale());
+    let max = (m.n as u128 + 1) * scale;
+    if max >= u128::from(u32::MAX) {
+        return Err(PlanError::CostOverflow(max));
+    }
+    Ok(max as u64)
+}
+
+/// Number of tables (1, or 2 with a changeover criterion).
+pub(crate) fn agents<S: StateSet>(m: &StepModel<S>) -> usize {
+    if m.changeover > 0 { 2 } else { 1 }
+}
+
+/// Bytes per table row.
+pub(crate) fn row_bytes<S: StateSet>(m: &StepModel<S>) -> Result<u64, PlanError> {
+    let cell = if max_key(m)? < u64::from(u16::MAX) {
+        2
+    } else {
+        4
+    };
+    Ok(cell * agents(m) as u64)
+}
+
+/// The backward recursion at one state, given the successors' rows.
+#[inline]
+fn best_keys<S: StateSet>(
+    m: &StepModel<S>,
+    s: S,
+    scale: u64,
+    mut successor: impl FnMut(S, Agent) -> u64,
+) -> [u64; 2] {
+    let mut best = [u64::MAX; 2];
+    let two = m.changeover > 0;
+    m.candidates(s).for_each(|c| {
+        if let Some(r) = m.rate(s, c) {
+            let next = u64::from(r.cost) + successor(s.with(c), r.agent);
+            if two {
+                for (a, b) in best.iter_mut().enumerate() {
+                    let ch = if a == r.agent.index() {
+                        0
+                    } else {
+                        u64::from(m.changeover)
+                    };
+                    *b = (*b).min(next + ch);
+                }
+            } else {
+                best[0] = best[0].min(next);
+            }
+        }
+    });
+    if best[0] == u64::MAX {
+        let dead = (m.n as u64 - u64::from(s.count())) * scale;
+        best = [dead, dead];
+    }
+    best
+}
+
+impl<S: StateSet> Tables<S> {
+    /// Dense tables over all 2^n states (n ≤ 32). The states are cut into chunks of equal
+    /// high bits; a step either stays in its chunk (at a higher index, done earlier in the
+    /// descending sweep) or moves to a chunk with more high bits set, so chunks are filled
+    /// in parallel group by group, by decreasing number of high bits set.
+    pub fn dense(m: &StepModel<S>) -> Result<Tables<S>, PlanError> {
+        let n = m.n;
+        let len = 1usize << n;
+        let max = max_key(m)?;
+        let keys: Vec<Cells> = (0..agents(m)).map(|_| Cells::new(len, max)).collect();
+        match &keys[..] {
+            [Cells::U16(a)] => dense_pass(m, &[a]),
+            [Cells::U32(a)] => dense_pass(m, &[a]),
+            [Cells::U16(a), Cells::U16(b)] => dense_pass(m, &[a, b]),
+            [Cells::U32(a), Cells::U32(b)] => dense_pass(m, &[a, b]),
+            _ => unreachable!("tables of one agent count share a cell width"),
+        }
+        let bytes = keys.iter().map(Cells::bytes).sum();
+        Ok(Tables {
+            index: Index::Dense,
+            keys,
+            n,
+            rows: len as u64,
+            bytes,
+        })
+    }
+
+    /// Sparse tables over the support-closed states, given layer by layer (layer k holds
+    /// the states with k components).
+    pub fn sparse(m: &StepModel<S>, layers: &[Vec<S>]) -> Result<Tables<S>, PlanError> {
+        let max = max_key(m)?;
+        let scale = m.deficit_scale();
+        let rows: usize = layers.iter().map(Vec::len).sum();
+        let mut index: FastMap<S, u32> = FastMap::default();
+        index.reserve(rows);
+        for s in layers.iter().flatten() {
+            let next = index.len() as u32;
+            index.insert(*s, next);
+        }
+        let keys: Vec<Cells> = (0..agents(m)).map(|_| Cells::new(rows, max)).collect();
+        for layer in layers.iter().rev() {
+            for s in layer {
+                let best = best_keys(m, *s, scale, |t, agent| {
+                    let row = index[&t] as usize;
+                    let table = if keys.len() == 2 { agent.index() } else { 0 };
+                    keys[table].get(row)
+                });
+                let row = index[s] as usize;
+                for (a, table) in keys.iter().enumerate() {
+                    table.set(row, best[a]);
+                }
+            }
+        }
+        let entry = std::mem::size_of::<(S, u32)>() as u64 + 8;
+        let bytes = keys.iter().map(Cells::bytes).sum::<u64>() + index.capacity() as u64 * entry;
+        Ok(Tables {
+            index: Index::Sparse(index),
+            keys,
+            n: m.n,
+            rows: rows as u64,
+            bytes,
+        })
+    }
+
+    /// Whether the layout is dense (one row per integer below 2^n).
+    pub fn is_dense(&self) -> bool {
+        matches!(self.index, Index::Dense)
+    }
+
+    fn row(&self, s: S) -> Option<usize> {
+        match &self.index {
+            Index::Dense => Some(s.extract(0, self.n) as usize),
+            Index::Sparse(map) => map.get(&s).map(|&r| r as usize),
+        }
+    }
+
+    /// The exact key of state `s` after a step by `prev` (`None`: no previous step), or
+    /// `None` when the state is not covered (not support-closed).
+    pub fn key(&self, s: S, prev: Option<Agent>) -> Option<u64> {
+        let row = self.row(s)?;
+        Some(match (self.keys.len(), prev) {
+            (1, _) => self.keys[0].get(row),
+            (_, Some(a)) => self.keys[a.index()].get(row),
+            (_, None) => self.keys[0].get(row).min(self.keys[1].get(row)),
+        })
+    }
+}
+
+/// The dense backward pass over typed cells (one slice per previous agent).
+fn dense_pass<S: StateSet, T: Cell>(m: &StepModel<S>, tables: &[&Vec<T>]) {
+    let n = m.n;
+    let scale = m.deficit_scale();
+    let low = n.min(14);
+    let high = n - low;
+    let chunk = 1usize << low;
+    let fill = |h: usize| {
+        for i in (h * chunk..(h + 1) * chunk).rev() {
+            let s = S::deposit(0, i as u64);
+            let best = best_keys(m, s, scale, |t, agent| {
+                let row = t.extract(0, n) as usize;
+                let table = if tables.len() == 2 { agent.index() } else { 0 };
+                tables[table][row].get()
+            });
+            for (a, table) in tables.iter().enumerate() {
+                table[i].put(best[a]);
+            }
+        }
+    };
+    for ones in (0..=high).rev() {
+        let group: Vec<usize> = (0..1usize << high)
+            .filter(|h| h.count_ones() as usize == ones)
+            .collect();
+        group.into_par_iter().for_each(fill);
+    }
+}
+
+/// All support-closed states, layer by layer; `None` when there are more than `cap`.
+pub(crate) fn support_closed_layers<S: StateSet>(
+    m: &StepModel<S>,
+    cap: u64,
+) -> Option<Vec<Vec<S>>> {
+    let mut layers: Vec<Vec<S>> = vec![vec![S::empty()]];
+    let mut total = 1u64;
+    loop {
+        let mut next: Vec<S> = Vec::new();
+        for &s in layers.last().expect("at least one layer") {
+            m.candidates(s).for_each(|c| next.push(s.with(c)));
+        }
+        if next.is_empty() {
+            return Some(layers);
+        }
+        next.sort_unstable();
+        next.dedup();
+        total += next.len() as u64;
+        if total > cap {
+            return None;
+        }
+        layers.push(next);
+    }
+}
