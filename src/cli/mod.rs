@@ -9,6 +9,8 @@ pub mod run;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod graph;
+
 /// cognicell: a cognitive control unit for human-robot assembly cells.
 #[derive(Parser, Debug)]
 #[command(name = "cognicell", version, about)]
@@ -33,6 +35,8 @@ pub enum Command {
         #[command(subcommand)]
         command: hrta::HrtaCommand,
     },
+    /// Draw a product's assembly state graph (DOT or SVG), or count it (`graph stats`).
+    Graph(graph::GraphArgs),
 }
 
 /// Parse the process arguments, run the command and return its exit code.
@@ -53,5 +57,6 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(&args),
         Command::Run(args) => run::run(&args),
         Command::Hrta { command } => hrta::run(command),
+        Command::Graph(args) => graph::run(&args),
     }
 }
