@@ -7,11 +7,16 @@ use cognicell::rete::{Matcher, Rete, naive::NaiveMatcher};
 use std::path::{Path, PathBuf};
 
 fn shared(rel: &str) -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/soar-agents").join(rel);
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/soar-agents")
+        .join(rel);
     if p.exists() {
         Some(p)
     } else {
-        eprintln!("skipped: {} is absent (the Soar agents live in ../shared/soar-agents)", p.display());
+        eprintln!(
+            "skipped: {} is absent (the Soar agents live in ../shared/soar-agents)",
+            p.display()
+        );
         None
     }
 }
@@ -25,7 +30,11 @@ fn agent_for(path: &Path, matcher: Box<dyn Matcher>) -> Agent {
     a
 }
 
-fn run_with(path: &Path, matcher: Box<dyn Matcher>, decisions: Option<u64>) -> (StopReason, Agent, String) {
+fn run_with(
+    path: &Path,
+    matcher: Box<dyn Matcher>,
+    decisions: Option<u64>,
+) -> (StopReason, Agent, String) {
     let mut a = agent_for(path, matcher);
     a.tracer.watch = 1;
     a.tracer.capture();
@@ -42,7 +51,10 @@ fn soar_unit_top_state_agents_succeed_with_zero_decisions() {
         "soar-unit/BuiltinRHSTests_testString.soar",
     ] {
         let Some(p) = shared(f) else { return };
-        for m in [Box::new(Rete::new()) as Box<dyn Matcher>, Box::new(NaiveMatcher::new())] {
+        for m in [
+            Box::new(Rete::new()) as Box<dyn Matcher>,
+            Box::new(NaiveMatcher::new()),
+        ] {
             let (r, a, _) = run_with(&p, m, Some(10));
             assert_eq!(r, StopReason::Succeeded, "{f}");
             assert_eq!(a.stats.decisions, 0, "{f}");
@@ -71,14 +83,29 @@ fn same_seed_gives_an_identical_trace() {
 
 #[test]
 fn towers_of_hanoi_first_decisions_follow_soars_trace_with_both_matchers() {
-    let Some(p) = shared("soar-unit/FunctionalTests_testTowersOfHanoi.soar") else { return };
-    let Some(expected) = shared("traces/towers-of-hanoi.watch1.txt") else { return };
+    let Some(p) = shared("soar-unit/FunctionalTests_testTowersOfHanoi.soar") else {
+        return;
+    };
+    let Some(expected) = shared("traces/towers-of-hanoi.watch1.txt") else {
+        return;
+    };
     let expected = std::fs::read_to_string(expected).expect("trace");
     let decisions = |t: &str| -> Vec<String> {
-        t.lines().filter(|l| l.trim_start().chars().next().is_some_and(|c| c.is_ascii_digit())).map(str::to_owned).collect()
+        t.lines()
+            .filter(|l| {
+                l.trim_start()
+                    .chars()
+                    .next()
+                    .is_some_and(|c| c.is_ascii_digit())
+            })
+            .map(str::to_owned)
+            .collect()
     };
     let want: Vec<String> = decisions(&expected).into_iter().take(3).collect();
-    for m in [Box::new(Rete::new()) as Box<dyn Matcher>, Box::new(NaiveMatcher::new())] {
+    for m in [
+        Box::new(Rete::new()) as Box<dyn Matcher>,
+        Box::new(NaiveMatcher::new()),
+    ] {
         let (r, _, t) = run_with(&p, m, Some(3));
         assert_eq!(r, StopReason::DecisionLimit);
         assert_eq!(decisions(&t), want);

@@ -57,7 +57,9 @@ pub fn run(args: &RunArgs) -> ExitCode {
     };
     let mut agent = Agent::with_matcher(matcher, args.seed);
     let color = std::io::stderr().is_terminal();
-    let options = load::LoadOptions { lenient: args.lenient };
+    let options = load::LoadOptions {
+        lenient: args.lenient,
+    };
     for f in &args.files {
         let loaded = load::load_file(f, &options);
         let mut diags = loaded.diagnostics.clone();
@@ -92,7 +94,9 @@ pub fn run(args: &RunArgs) -> ExitCode {
             _ => Phase::Output,
         };
     }
-    agent.tracer.text_to(Box::new(std::io::BufWriter::new(std::io::stdout())));
+    agent
+        .tracer
+        .text_to(Box::new(std::io::BufWriter::new(std::io::stdout())));
     if let Some(p) = &args.trace_json {
         match std::fs::File::create(p) {
             Ok(f) => agent.tracer.json_to(Box::new(std::io::BufWriter::new(f))),
@@ -108,11 +112,19 @@ pub fn run(args: &RunArgs) -> ExitCode {
     if !args.no_stats {
         let s = &agent.stats;
         let ms = s.kernel_time.as_secs_f64() * 1000.0;
-        let per = if s.decisions > 0 { ms / s.decisions as f64 } else { 0.0 };
+        let per = if s.decisions > 0 {
+            ms / s.decisions as f64
+        } else {
+            0.0
+        };
         let _ = writeln!(out);
         let _ = writeln!(out, "stopped: {}", reason_text(reason));
         let _ = writeln!(out, "{} decisions ({per:.4} msec/decision)", s.decisions);
-        let _ = writeln!(out, "{} elaboration cycles ({} PE cycles)", s.elaboration_cycles, s.pe_cycles);
+        let _ = writeln!(
+            out,
+            "{} elaboration cycles ({} PE cycles)",
+            s.elaboration_cycles, s.pe_cycles
+        );
         let _ = writeln!(out, "{} production firings", s.firings);
         let _ = writeln!(
             out,

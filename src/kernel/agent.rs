@@ -128,6 +128,9 @@ pub(super) struct Inst {
     pub(super) o: bool,
 }
 
+/// The evaluated fields of a preference an action makes: id, attribute, value, referent.
+type MadePref = (Symbol, Symbol, Symbol, Option<Symbol>);
+
 #[derive(Clone, Debug)]
 pub(super) struct Pending {
     pub(super) rule: RuleId,
@@ -268,7 +271,11 @@ impl Agent {
         let io = a.new_id('I', 1);
         let il = a.new_id('I', 1);
         let ol = a.new_id('I', 1);
-        let (io_s, il_s, ol_s) = (a.syms.str("io"), a.syms.str("input-link"), a.syms.str("output-link"));
+        let (io_s, il_s, ol_s) = (
+            a.syms.str("io"),
+            a.syms.str("input-link"),
+            a.syms.str("output-link"),
+        );
         let w1 = a.wm_add(s1, io_s, io, false);
         let w2 = a.wm_add(io, il_s, il, false);
         let w3 = a.wm_add(io, ol_s, ol, false);
@@ -322,13 +329,20 @@ impl Agent {
 
     /// The current match set of a production: each instantiation's WMEs.
     pub fn matches(&self, name: &str) -> Vec<Token> {
-        let Some(&i) = self.by_name.get(name) else { return vec![] };
+        let Some(&i) = self.by_name.get(name) else {
+            return vec![];
+        };
         let rule = self.rule_of(i);
         self.matcher.match_set(rule)
     }
 
     pub(super) fn rule_of(&self, prod: usize) -> RuleId {
-        *self.by_rule.iter().find(|(_, p)| **p == prod).map(|(r, _)| r).expect("rule of production")
+        *self
+            .by_rule
+            .iter()
+            .find(|(_, p)| **p == prod)
+            .map(|(r, _)| r)
+            .expect("rule of production")
     }
 
     pub(super) fn new_id(&mut self, letter: char, level: u32) -> Symbol {
@@ -371,13 +385,20 @@ impl Agent {
 
     /// Excise a production: its instantiations retract. Returns whether it existed.
     pub fn excise(&mut self, name: &str) -> bool {
-        let Some(idx) = self.by_name.remove(name) else { return false };
+        let Some(idx) = self.by_name.remove(name) else {
+            return false;
+        };
         let rule = self.rule_of(idx);
         let ctx = Ctx::new(&self.wm, &self.syms);
         self.matcher.remove_rule(rule, &ctx);
         self.take_matches();
         // Retract its instantiations now (as Soar's excise does).
-        let insts: Vec<u64> = self.insts.iter().filter(|(_, i)| i.prod == idx).map(|(k, _)| *k).collect();
+        let insts: Vec<u64> = self
+            .insts
+            .iter()
+            .filter(|(_, i)| i.prod == idx)
+            .map(|(k, _)| *k)
+            .collect();
         for k in insts {
             self.retract_instantiation(k);
         }
@@ -390,7 +411,13 @@ impl Agent {
 
     // ----- working memory -----
 
-    pub(super) fn wm_add(&mut self, id: Symbol, attr: Symbol, value: Symbol, acceptable: bool) -> WmeId {
+    pub(super) fn wm_add(
+        &mut self,
+        id: Symbol,
+        attr: Symbol,
+        value: Symbol,
+        acceptable: bool,
+    ) -> WmeId {
         let w = self.wm.add(id, attr, value, acceptable);
         self.add_buffer.push(w);
         self.stats.wme_additions += 1;
@@ -401,7 +428,11 @@ impl Agent {
             }
         }
         if self.tracer.wants(4) {
-            let e = Event::Wme { add: true, timetag: self.wm.wme(w).timetag, text: self.wme_text(w) };
+            let e = Event::Wme {
+                add: true,
+                timetag: self.wm.wme(w).timetag,
+                text: self.wme_text(w),
+            };
             self.tracer.emit(&e);
         }
         w
@@ -434,7 +465,11 @@ impl Agent {
         if let Some(pos) = self.add_buffer.iter().position(|x| *x == w) {
             self.add_buffer.remove(pos);
             if self.tracer.wants(4) {
-                let e = Event::Wme { add: false, timetag: self.wm.wme(w).timetag, text: self.wme_text(w) };
+                let e = Event::Wme {
+                    add: false,
+                    timetag: self.wm.wme(w).timetag,
+                    text: self.wme_text(w),
+                };
                 self.tracer.emit(&e);
             }
             self.wm.remove(w);
@@ -460,7 +495,11 @@ impl Agent {
                 continue;
             }
             if self.tracer.wants(4) {
-                let e = Event::Wme { add: false, timetag: self.wm.wme(w).timetag, text: self.wme_text(w) };
+                let e = Event::Wme {
+                    add: false,
+                    timetag: self.wm.wme(w).timetag,
+                    text: self.wme_text(w),
+                };
                 self.tracer.emit(&e);
             }
             let ctx = Ctx::new(&self.wm, &self.syms);
@@ -510,13 +549,24 @@ impl Agent {
         for c in changes.drain(..) {
             match c {
                 MatchChange::Assert { rule, token } => {
-                    let Some(&prod) = self.by_rule.get(&rule) else { continue };
+                    let Some(&prod) = self.by_rule.get(&rule) else {
+                        continue;
+                    };
                     let level = self.match_level(&token.wmes);
                     let o = self.classify(prod, rule, &token);
-                    self.pending.push(Pending { rule, token: token.wmes, level, o });
+                    self.pending.push(Pending {
+                        rule,
+                        token: token.wmes,
+                        level,
+                        o,
+                    });
                 }
                 MatchChange::Retract { rule, token } => {
-                    if let Some(pos) = self.pending.iter().rposition(|p| p.rule == rule && p.token == token.wmes) {
+                    if let Some(pos) = self
+                        .pending
+                        .iter()
+                        .rposition(|p| p.rule == rule && p.token == token.wmes)
+                    {
                         self.pending.remove(pos);
                     } else if let Some(&k) = self.inst_by_token.get(&(rule, token.wmes.clone())) {
                         let level = self.insts[&k].level;
@@ -557,7 +607,12 @@ impl Agent {
             RhsValue::Call(..) => None,
         };
         for a in &p.actions {
-            if let Action::Make { id, attr: RhsValue::Const(at), pref: PrefType::Acceptable, .. } = a
+            if let Action::Make {
+                id,
+                attr: RhsValue::Const(at),
+                pref: PrefType::Acceptable,
+                ..
+            } = a
                 && *at == self.known.operator
                 && let Some(s) = bound(id)
                 && self.syms.is_goal(s)
@@ -568,7 +623,8 @@ impl Agent {
         let mut lowest: Option<Symbol> = None;
         for w in token.wmes.iter() {
             let id = self.wm.wme(*w).id;
-            if self.syms.is_goal(id) && lowest.is_none_or(|l| self.level_of(id) > self.level_of(l)) {
+            if self.syms.is_goal(id) && lowest.is_none_or(|l| self.level_of(id) > self.level_of(l))
+            {
                 lowest = Some(id);
             }
         }
@@ -593,7 +649,14 @@ impl Agent {
 
     // ----- firing -----
 
-    pub(super) fn eval(&mut self, v: &RhsValue, b: &mut [Option<Symbol>], letters: &[char], level: u32, out: &mut String) -> Result<Option<Symbol>, String> {
+    pub(super) fn eval(
+        &mut self,
+        v: &RhsValue,
+        b: &mut [Option<Symbol>],
+        letters: &[char],
+        level: u32,
+        out: &mut String,
+    ) -> Result<Option<Symbol>, String> {
         Ok(match v {
             RhsValue::Const(c) => Some(*c),
             RhsValue::Var(x) => match b[*x as usize] {
@@ -630,7 +693,13 @@ impl Agent {
         let prod_idx = self.by_rule[&p.rule];
         let prod = self.prods[prod_idx].take().expect("live production");
         let ctx = Ctx::new(&self.wm, &self.syms);
-        let mut b = bindings(&prod.lhs, &Token { wmes: p.token.clone() }, &ctx);
+        let mut b = bindings(
+            &prod.lhs,
+            &Token {
+                wmes: p.token.clone(),
+            },
+            &ctx,
+        );
         b.resize(prod.nvars, None);
         let key = self.next_inst;
         self.next_inst += 1;
@@ -638,17 +707,33 @@ impl Agent {
         let mut made = Vec::new();
         for a in &prod.actions {
             match a {
-                Action::Make { id, attr, value, pref, referent } => {
-                    let r = (|| -> Result<Option<(Symbol, Symbol, Symbol, Option<Symbol>)>, String> {
-                        let Some(idv) = self.eval(id, &mut b, &prod.letters, p.level, &mut out)? else {
+                Action::Make {
+                    id,
+                    attr,
+                    value,
+                    pref,
+                    referent,
+                } => {
+                    let r = (|| -> Result<Option<MadePref>, String> {
+                        let Some(idv) = self.eval(id, &mut b, &prod.letters, p.level, &mut out)?
+                        else {
                             return Ok(None);
                         };
                         if !idv.is_id() {
-                            return Err(format!("the identifier of an action is {}, not an identifier", self.syms.display(idv)));
+                            return Err(format!(
+                                "the identifier of an action is {}, not an identifier",
+                                self.syms.display(idv)
+                            ));
                         }
                         let lvl = self.level_of(idv);
-                        let Some(at) = self.eval(attr, &mut b, &prod.letters, lvl, &mut out)? else { return Ok(None) };
-                        let Some(val) = self.eval(value, &mut b, &prod.letters, lvl, &mut out)? else { return Ok(None) };
+                        let Some(at) = self.eval(attr, &mut b, &prod.letters, lvl, &mut out)?
+                        else {
+                            return Ok(None);
+                        };
+                        let Some(val) = self.eval(value, &mut b, &prod.letters, lvl, &mut out)?
+                        else {
+                            return Ok(None);
+                        };
                         let rf = match referent {
                             Some(r) => self.eval(r, &mut b, &prod.letters, lvl, &mut out)?,
                             None => None,
@@ -658,7 +743,9 @@ impl Agent {
                     match r {
                         Ok(Some((idv, at, val, rf))) => {
                             let mut ty = *pref;
-                            if ty == PrefType::BinaryIndifferent && rf.is_some_and(|r| r.as_f64().is_some()) {
+                            if ty == PrefType::BinaryIndifferent
+                                && rf.is_some_and(|r| r.as_f64().is_some())
+                            {
                                 ty = PrefType::NumericIndifferent;
                             }
                             if ty.is_binary() && rf.is_none() {
@@ -695,7 +782,12 @@ impl Agent {
         }
         self.stats.firings += 1;
         if self.tracer.wants(3) {
-            self.tracer.emit(&Event::Firing { production: prod.name.clone(), retract: false, level: p.level, o_support: p.o });
+            self.tracer.emit(&Event::Firing {
+                production: prod.name.clone(),
+                retract: false,
+                level: p.level,
+                o_support: p.o,
+            });
         }
         if !out.is_empty() {
             self.tracer.emit(&Event::Output { text: out });
@@ -704,12 +796,24 @@ impl Agent {
         prod.firings += 1;
         self.prods[prod_idx] = Some(prod);
         self.inst_by_token.insert((p.rule, p.token.clone()), key);
-        self.insts.insert(key, Inst { prod: prod_idx, rule: p.rule, token: p.token, level: p.level, prefs: made, o: p.o });
+        self.insts.insert(
+            key,
+            Inst {
+                prod: prod_idx,
+                rule: p.rule,
+                token: p.token,
+                level: p.level,
+                prefs: made,
+                o: p.o,
+            },
+        );
         key
     }
 
     pub(super) fn warn(&mut self, msg: String) {
-        self.tracer.emit(&Event::Warning { message: msg.clone() });
+        self.tracer.emit(&Event::Warning {
+            message: msg.clone(),
+        });
         if self.warnings.len() < 1000 {
             self.warnings.push(msg);
         }
@@ -739,16 +843,25 @@ impl Agent {
     }
 
     pub(super) fn retract_instantiation(&mut self, key: u64) {
-        let Some(inst) = self.insts.remove(&key) else { return };
+        let Some(inst) = self.insts.remove(&key) else {
+            return;
+        };
         self.inst_by_token.remove(&(inst.rule, inst.token.clone()));
         if self.tracer.wants(3)
             && let Some(p) = self.prods[inst.prod].as_ref()
         {
-            let e = Event::Firing { production: p.name.clone(), retract: true, level: inst.level, o_support: inst.o };
+            let e = Event::Firing {
+                production: p.name.clone(),
+                retract: true,
+                level: inst.level,
+                o_support: inst.o,
+            };
             self.tracer.emit(&e);
         }
         for pid in inst.prefs {
-            let Some(p) = self.prefs[pid.0 as usize].as_ref() else { continue };
+            let Some(p) = self.prefs[pid.0 as usize].as_ref() else {
+                continue;
+            };
             if p.inst != Some(InstId(key)) {
                 continue;
             }
@@ -801,7 +914,10 @@ impl Agent {
             }
         }
         let list = &self.slots[s].lists[p.ty.index()];
-        let pos = list.iter().position(|q| self.pref(*q).level >= p.level).unwrap_or(list.len());
+        let pos = list
+            .iter()
+            .position(|q| self.pref(*q).level >= p.level)
+            .unwrap_or(list.len());
         self.slots[s].lists[p.ty.index()].insert(pos, pid);
         self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = true;
         self.mark_changed(s);
@@ -813,14 +929,22 @@ impl Agent {
             }
         }
         if self.tracer.wants(5) {
-            let e = Event::Preference { add: true, text: self.pref_text(pid), production: self.prod_name(p.production) };
+            let e = Event::Preference {
+                add: true,
+                text: self.pref_text(pid),
+                production: self.prod_name(p.production),
+            };
             self.tracer.emit(&e);
         }
         true
     }
 
     pub(super) fn prod_name(&self, i: usize) -> String {
-        self.prods.get(i).and_then(|p| p.as_ref()).map(|p| p.name.clone()).unwrap_or_default()
+        self.prods
+            .get(i)
+            .and_then(|p| p.as_ref())
+            .map(|p| p.name.clone())
+            .unwrap_or_default()
     }
 
     pub(super) fn remove_pref_from_tm(&mut self, pid: PrefId) {
@@ -831,7 +955,11 @@ impl Agent {
         }
         self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = false;
         if self.tracer.wants(5) {
-            let e = Event::Preference { add: false, text: self.pref_text(pid), production: self.prod_name(p.production) };
+            let e = Event::Preference {
+                add: false,
+                text: self.pref_text(pid),
+                production: self.prod_name(p.production),
+            };
             self.tracer.emit(&e);
         }
     }
@@ -839,7 +967,10 @@ impl Agent {
     /// A preference as Soar prints it: `(S1 ^operator O1 +)`, `(S1 ^operator O1 > O2)`.
     pub(super) fn pref_text(&self, pid: PrefId) -> String {
         let p = self.pref(pid);
-        let r = p.referent.map(|r| format!(" {}", self.syms.display(r))).unwrap_or_default();
+        let r = p
+            .referent
+            .map(|r| format!(" {}", self.syms.display(r)))
+            .unwrap_or_default();
         format!(
             "({} ^{} {} {}{r})",
             self.syms.display(p.id),
@@ -855,14 +986,20 @@ impl Agent {
             let prefs = self.insts[k].prefs.clone();
             for pid in prefs.iter().rev() {
                 let p = self.pref(*pid).clone();
-                if p.ty == PrefType::Reject && p.o_supported {
-                    if let Some(&s) = self.slot_index.get(&(p.id, p.attr)) {
-                        let all: Vec<PrefId> = self.slots[s].lists.iter().flatten().copied().collect();
+                if p.ty == PrefType::Reject
+                    && p.o_supported
+                    && let Some(&s) = self.slot_index.get(&(p.id, p.attr))
+                {
+                    {
+                        let all: Vec<PrefId> =
+                            self.slots[s].lists.iter().flatten().copied().collect();
                         for q in all {
                             if self.pref(q).value == p.value {
                                 self.remove_pref_from_tm(q);
                                 let qi = self.pref(q).inst;
-                                if qi.is_none() || !qi.is_some_and(|i| self.insts.contains_key(&i.0)) {
+                                if qi.is_none()
+                                    || !qi.is_some_and(|i| self.insts.contains_key(&i.0))
+                                {
                                     self.free_pref(q);
                                 }
                             }
@@ -874,7 +1011,9 @@ impl Agent {
         for k in fired.iter().rev() {
             let prefs = self.insts[k].prefs.clone();
             for pid in prefs.iter().rev() {
-                let Some(p) = self.prefs[pid.0 as usize].as_ref() else { continue };
+                let Some(p) = self.prefs[pid.0 as usize].as_ref() else {
+                    continue;
+                };
                 if p.ty == PrefType::Reject && p.o_supported {
                     continue;
                 }
@@ -894,7 +1033,10 @@ impl Agent {
                 continue;
             }
             self.slots[s].changed = false;
-            let wanted: Vec<Symbol> = non_context_values(&self.slots[s], &self.prefs).iter().map(|p| self.pref(*p).value).collect();
+            let wanted: Vec<Symbol> = non_context_values(&self.slots[s], &self.prefs)
+                .iter()
+                .map(|p| self.pref(*p).value)
+                .collect();
             let existing = self.slots[s].wmes.clone();
             for (v, w) in &existing {
                 if !wanted.contains(v) {
@@ -959,4 +1101,3 @@ impl Agent {
         self.flush_wm();
     }
 }
-

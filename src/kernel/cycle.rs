@@ -15,7 +15,13 @@ use std::time::Instant;
 impl Agent {
     /// Create a state: the top state when `superstate` is `None`, else a substate for an
     /// impasse of `kind` on `attribute` with the candidate `items`.
-    pub(super) fn create_goal(&mut self, superstate: Option<Symbol>, kind: ImpasseKind, attribute: Option<Symbol>, items: &[PrefId]) {
+    pub(super) fn create_goal(
+        &mut self,
+        superstate: Option<Symbol>,
+        kind: ImpasseKind,
+        attribute: Option<Symbol>,
+        items: &[PrefId],
+    ) {
         let level = self.goals.len() as u32 + 1;
         let s = self.new_id('S', level);
         self.syms.mark(s, true, false);
@@ -68,7 +74,16 @@ impl Agent {
             wmes.push(self.wm_add(s, a, t, false));
         }
         let slot = self.slot_for(s, self.known.operator);
-        self.goals.push(Goal { id: s, level, slot, wmes, impasse: kind, attribute, items: Vec::new(), counts: Vec::new() });
+        self.goals.push(Goal {
+            id: s,
+            level,
+            slot,
+            wmes,
+            impasse: kind,
+            attribute,
+            items: Vec::new(),
+            counts: Vec::new(),
+        });
         if superstate.is_some() {
             self.update_items(level as usize - 1, items);
         }
@@ -82,7 +97,11 @@ impl Agent {
         let old = std::mem::take(&mut self.goals[g].items);
         let mut keep = Vec::new();
         for (v, w) in old {
-            if values.contains(&v) { keep.push((v, w)) } else { self.wm_remove(w) }
+            if values.contains(&v) {
+                keep.push((v, w))
+            } else {
+                self.wm_remove(w)
+            }
         }
         for w in std::mem::take(&mut self.goals[g].counts) {
             self.wm_remove(w);
@@ -105,7 +124,12 @@ impl Agent {
             .iter()
             .copied()
             .filter(|v| {
-                slot.is_none_or(|sl| !self.slots[sl].of(PrefType::NumericIndifferent).iter().any(|p| self.pref(*p).value == *v))
+                slot.is_none_or(|sl| {
+                    !self.slots[sl]
+                        .of(PrefType::NumericIndifferent)
+                        .iter()
+                        .any(|p| self.pref(*p).value == *v)
+                })
             })
             .collect();
         let a = self.syms.str("non-numeric");
@@ -129,7 +153,11 @@ impl Agent {
             let level = goal.level;
             let doomed: Vec<PrefId> = (0..self.prefs.len() as u32)
                 .map(PrefId)
-                .filter(|p| self.prefs[p.0 as usize].as_ref().is_some_and(|x| x.level == level && x.in_tm))
+                .filter(|p| {
+                    self.prefs[p.0 as usize]
+                        .as_ref()
+                        .is_some_and(|x| x.level == level && x.in_tm)
+                })
                 .collect();
             for p in doomed {
                 self.remove_pref_from_tm(p);
@@ -199,7 +227,10 @@ impl Agent {
                 if cands.is_empty() {
                     kind = ImpasseKind::NoChange;
                 } else if sem.indifferent && cands.len() > 1 {
-                    let values: Vec<f64> = cands.iter().map(|c| self.numeric_value(s, self.pref(*c).value)).collect();
+                    let values: Vec<f64> = cands
+                        .iter()
+                        .map(|c| self.numeric_value(s, self.pref(*c).value))
+                        .collect();
                     let pick = choose(&self.settings.exploration, &values, &mut self.rng);
                     cands = vec![cands[pick]];
                 }
@@ -208,7 +239,11 @@ impl Agent {
         };
         self.slots[s].changed = false;
         let attribute = if kind == ImpasseKind::NoChange {
-            if self.slots[s].wmes.is_empty() { self.known.state } else { self.known.operator }
+            if self.slots[s].wmes.is_empty() {
+                self.known.state
+            } else {
+                self.known.operator
+            }
         } else {
             self.known.operator
         };
@@ -230,8 +265,14 @@ impl Agent {
                     Some(x) => x.stage.to_owned(),
                     None => "unique".into(),
                 };
-                let all = sem.as_ref().map(|x| x.candidates.clone()).unwrap_or_default();
-                let candidates = all.iter().map(|c| self.candidate(s, self.pref(*c).value)).collect();
+                let all = sem
+                    .as_ref()
+                    .map(|x| x.candidates.clone())
+                    .unwrap_or_default();
+                let candidates = all
+                    .iter()
+                    .map(|c| self.candidate(s, self.pref(*c).value))
+                    .collect();
                 let e = Event::Operator {
                     decision: self.stats.decisions + 1,
                     level: self.goals[g].level,
@@ -268,7 +309,10 @@ impl Agent {
             } else {
                 format!("{} {}", self.syms.display(attribute), kind.symbol())
             };
-            let items = cands.iter().map(|c| self.syms.display(self.pref(*c).value).to_string()).collect();
+            let items = cands
+                .iter()
+                .map(|c| self.syms.display(self.pref(*c).value).to_string())
+                .collect();
             let e = Event::Substate {
                 decision: self.stats.decisions + 1,
                 level: self.goals[g].level,
@@ -308,20 +352,31 @@ impl Agent {
                 if p.value != v {
                     continue;
                 }
-                let r = p.referent.map(|r| format!(" {}", self.syms.display(r))).unwrap_or_default();
+                let r = p
+                    .referent
+                    .map(|r| format!(" {}", self.syms.display(r)))
+                    .unwrap_or_default();
                 preferences.push(format!("{}{r}", p.ty.symbol()));
                 if p.ty == PrefType::NumericIndifferent {
                     numeric = Some(self.numeric_value(s, v));
                 }
             }
         }
-        Candidate { id: self.syms.display(v).to_string(), name: self.operator_name(v), preferences, numeric }
+        Candidate {
+            id: self.syms.display(v).to_string(),
+            name: self.operator_name(v),
+            preferences,
+            numeric,
+        }
     }
 
     /// The `^name` of an operator, if it has one.
     pub fn operator_name(&self, op: Symbol) -> Option<String> {
         let s = *self.slot_index.get(&(op, self.known.name))?;
-        self.slots[s].wmes.first().map(|(v, _)| self.syms.to_text(*v))
+        self.slots[s]
+            .wmes
+            .first()
+            .map(|(v, _)| self.syms.to_text(*v))
     }
 
     // ----- consistency -----
@@ -330,7 +385,11 @@ impl Agent {
     fn consistent(&self, g: usize) -> bool {
         let s = self.goals[g].slot;
         let op = self.slots[s].wmes.first().map(|(v, _)| *v);
-        let mut current = if g + 1 < self.goals.len() { self.goals[g + 1].impasse } else { ImpasseKind::None };
+        let mut current = if g + 1 < self.goals.len() {
+            self.goals[g + 1].impasse
+        } else {
+            ImpasseKind::None
+        };
         if op.is_some() && current == ImpasseKind::NoChange {
             current = ImpasseKind::None;
         }
@@ -349,11 +408,16 @@ impl Agent {
 
     /// Soar's `check_context_slot_decisions` through goal level `level`; false if a decision was removed.
     fn check_consistency(&mut self, level: u32) -> bool {
-        let Some(h) = self.highest_changed else { return true };
+        let Some(h) = self.highest_changed else {
+            return true;
+        };
         let mut g = h as usize - 1;
         while g < self.goals.len() && self.goals[g].level <= level {
             let s = self.goals[g].slot;
-            if (g + 1 < self.goals.len() || !self.slots[s].wmes.is_empty()) && self.slots[s].changed && !self.consistent(g) {
+            if (g + 1 < self.goals.len() || !self.slots[s].wmes.is_empty())
+                && self.slots[s].changed
+                && !self.consistent(g)
+            {
                 self.remove_operator(s);
                 if g + 1 < self.goals.len() {
                     self.remove_goals_from(g + 1);
@@ -369,7 +433,8 @@ impl Agent {
     // ----- elaboration -----
 
     fn i_activity(&self, level: u32) -> bool {
-        self.pending.iter().any(|p| !p.o && p.level == level) || self.retractions.iter().any(|r| r.1 == level)
+        self.pending.iter().any(|p| !p.o && p.level == level)
+            || self.retractions.iter().any(|r| r.1 == level)
     }
 
     fn activity(&self, level: u32, apply: bool) -> bool {
@@ -430,11 +495,22 @@ impl Agent {
     /// The new waterfall: below the highest active goal, an instantiation fires only if
     /// it changes nothing at or above the change level.
     fn may_fire_below(&self, p: &Pending, change_level: u32) -> bool {
-        let Some(prod) = self.prods[self.by_rule[&p.rule]].as_ref() else { return false };
+        let Some(prod) = self.prods[self.by_rule[&p.rule]].as_ref() else {
+            return false;
+        };
         let ctx = crate::rete::Ctx::new(&self.wm, &self.syms);
-        let b = crate::rete::bindings(&prod.lhs, &crate::rete::Token { wmes: p.token.clone() }, &ctx);
+        let b = crate::rete::bindings(
+            &prod.lhs,
+            &crate::rete::Token {
+                wmes: p.token.clone(),
+            },
+            &ctx,
+        );
         for a in &prod.actions {
-            if let super::production::Action::Make { id: super::production::RhsValue::Var(v), .. } = a
+            if let super::production::Action::Make {
+                id: super::production::RhsValue::Var(v),
+                ..
+            } = a
                 && let Some(Some(s)) = b.get(*v as usize)
                 && self.level_of(*s) <= change_level
             {
@@ -459,7 +535,11 @@ impl Agent {
                 return;
             }
             if self.e_cycles_this_phase >= self.settings.max_elaborations {
-                let m = format!("max-elaborations ({}) reached in the {} phase", self.settings.max_elaborations, if apply { "apply" } else { "propose" });
+                let m = format!(
+                    "max-elaborations ({}) reached in the {} phase",
+                    self.settings.max_elaborations,
+                    if apply { "apply" } else { "propose" }
+                );
                 self.warn(m);
                 return;
             }
@@ -472,15 +552,25 @@ impl Agent {
             if let Some(prev) = previous {
                 let prev_level = self.goals.get(prev).map(|g| g.level).unwrap_or(level);
                 if level != prev_level {
-                    let check_at = if level > prev_level { prev_level } else { level };
+                    let check_at = if level > prev_level {
+                        prev_level
+                    } else {
+                        level
+                    };
                     if !self.check_consistency(check_at) {
                         return;
                     }
-                } else if apply && !firing_pe && !self.i_activity(level) && !self.check_consistency(level) {
+                } else if apply
+                    && !firing_pe
+                    && !self.i_activity(level)
+                    && !self.check_consistency(level)
+                {
                     return;
                 }
             }
-            let Some(active) = self.highest_active(0, apply) else { continue };
+            let Some(active) = self.highest_active(0, apply) else {
+                continue;
+            };
             firing_pe = apply && !self.i_activity(self.goals[active].level);
             self.preference_phase(active, firing_pe, apply);
             self.working_memory_phase();
@@ -498,7 +588,10 @@ impl Agent {
 
     fn emit_phase(&mut self, p: Phase) {
         if self.tracer.wants(2) {
-            let e = Event::Phase { phase: p.name(), decision: self.stats.decisions + 1 };
+            let e = Event::Phase {
+                phase: p.name(),
+                decision: self.stats.decisions + 1,
+            };
             self.tracer.emit(&e);
         }
     }
@@ -567,5 +660,4 @@ impl Agent {
             self.step_phase();
         }
     }
-
 }

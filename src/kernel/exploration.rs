@@ -62,7 +62,12 @@ pub struct Exploration {
 impl Default for Exploration {
     /// Soar 9.6's defaults: epsilon-greedy, epsilon 0.1, temperature 25, sum.
     fn default() -> Self {
-        Exploration { policy: Policy::EpsilonGreedy, epsilon: 0.1, temperature: 25.0, mode: NumericMode::Sum }
+        Exploration {
+            policy: Policy::EpsilonGreedy,
+            epsilon: 0.1,
+            temperature: 25.0,
+            mode: NumericMode::Sum,
+        }
     }
 }
 
@@ -85,7 +90,11 @@ pub fn choose(ex: &Exploration, values: &[f64], rng: &mut ChaCha8Rng) -> usize {
         Policy::Last => n - 1,
         Policy::RandomUniform => uniform(rng),
         Policy::EpsilonGreedy => {
-            if rng.random::<f64>() < ex.epsilon { uniform(rng) } else { greedy() }
+            if rng.random::<f64>() < ex.epsilon {
+                uniform(rng)
+            } else {
+                greedy()
+            }
         }
         Policy::Softmax => {
             let total: f64 = values.iter().filter(|v| **v > 0.0).sum();
@@ -95,7 +104,11 @@ pub fn choose(ex: &Exploration, values: &[f64], rng: &mut ChaCha8Rng) -> usize {
             weighted(values.iter().map(|v| v.max(0.0)), total, rng)
         }
         Policy::Boltzmann => {
-            let t = if ex.temperature > 0.0 { ex.temperature } else { 1.0 };
+            let t = if ex.temperature > 0.0 {
+                ex.temperature
+            } else {
+                1.0
+            };
             let max = values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
             let w: Vec<f64> = values.iter().map(|v| ((v - max) / t).exp()).collect();
             let total: f64 = w.iter().sum();

@@ -30,11 +30,20 @@ impl Agent {
         let mut diags = Vec::new();
         for item in &loaded.items {
             match item {
-                LoadedItem::Production { production, file } => match self.add_production(production) {
-                    Ok(()) => sum.productions += 1,
-                    Err(e) => diags.push(Diagnostic::error("kernel", production.span, e.to_string()).in_file(*file)),
-                },
-                LoadedItem::Directive { directive, file, span } => {
+                LoadedItem::Production { production, file } => {
+                    match self.add_production(production) {
+                        Ok(()) => sum.productions += 1,
+                        Err(e) => diags.push(
+                            Diagnostic::error("kernel", production.span, e.to_string())
+                                .in_file(*file),
+                        ),
+                    }
+                }
+                LoadedItem::Directive {
+                    directive,
+                    file,
+                    span,
+                } => {
                     sum.directives += 1;
                     if let Err(m) = self.apply_directive(directive, &mut sum.echoed) {
                         diags.push(Diagnostic::error("kernel", *span, m).in_file(*file));
@@ -57,7 +66,11 @@ impl Agent {
     }
 
     /// Apply one directive.
-    pub fn apply_directive(&mut self, d: &Directive, echoed: &mut Vec<String>) -> Result<(), String> {
+    pub fn apply_directive(
+        &mut self,
+        d: &Directive,
+        echoed: &mut Vec<String>,
+    ) -> Result<(), String> {
         match d {
             Directive::MultiAttributes { .. }
             | Directive::Learn(_)
@@ -133,4 +146,3 @@ impl Agent {
         Ok(())
     }
 }
-

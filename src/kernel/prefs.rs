@@ -156,17 +156,26 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
             }
         }
         if cands.len() > 1 {
-            return Semantics { impasse: ImpasseKind::ConstraintFailure, ..done(cands, "require") };
+            return Semantics {
+                impasse: ImpasseKind::ConstraintFailure,
+                ..done(cands, "require")
+            };
         }
         let v = p(&cands[0]).value;
         if slot.of(PrefType::Prohibit).iter().any(|x| p(x).value == v) {
-            return Semantics { impasse: ImpasseKind::ConstraintFailure, ..done(cands, "require") };
+            return Semantics {
+                impasse: ImpasseKind::ConstraintFailure,
+                ..done(cands, "require")
+            };
         }
         return done(cands, "require");
     }
     // Acceptables minus prohibits and rejects.
     let excluded = |v: Symbol| {
-        slot.of(PrefType::Prohibit).iter().chain(slot.of(PrefType::Reject)).any(|x| p(x).value == v)
+        slot.of(PrefType::Prohibit)
+            .iter()
+            .chain(slot.of(PrefType::Reject))
+            .any(|x| p(x).value == v)
     };
     let mut cands: Vec<PrefId> = Vec::new();
     for a in slot.of(PrefType::Acceptable) {
@@ -198,7 +207,10 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
             }
         }
         if values.iter().all(|v| conflicted.contains(v)) {
-            return Semantics { impasse: ImpasseKind::Conflict, ..done(cands, "better/worse") };
+            return Semantics {
+                impasse: ImpasseKind::Conflict,
+                ..done(cands, "better/worse")
+            };
         }
         cands.retain(|c| !conflicted.contains(&p(c).value));
         if cands.len() <= 1 {
@@ -208,8 +220,11 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
     // Best.
     let best = slot.of(PrefType::Best);
     if !best.is_empty() {
-        let bests: Vec<PrefId> =
-            cands.iter().copied().filter(|c| best.iter().any(|b| p(b).value == p(c).value)).collect();
+        let bests: Vec<PrefId> = cands
+            .iter()
+            .copied()
+            .filter(|c| best.iter().any(|b| p(b).value == p(c).value))
+            .collect();
         if !bests.is_empty() {
             cands = bests;
         }
@@ -220,8 +235,11 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
     // Worst.
     let worst = slot.of(PrefType::Worst);
     if !worst.is_empty() {
-        let rest: Vec<PrefId> =
-            cands.iter().copied().filter(|c| !worst.iter().any(|b| p(b).value == p(c).value)).collect();
+        let rest: Vec<PrefId> = cands
+            .iter()
+            .copied()
+            .filter(|c| !worst.iter().any(|b| p(b).value == p(c).value))
+            .collect();
         if !rest.is_empty() {
             cands = rest;
         }
@@ -230,8 +248,16 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
         }
     }
     // Indifference.
-    let unary = |v: Symbol| slot.of(PrefType::UnaryIndifferent).iter().any(|x| p(x).value == v);
-    let numeric = |v: Symbol| slot.of(PrefType::NumericIndifferent).iter().any(|x| p(x).value == v);
+    let unary = |v: Symbol| {
+        slot.of(PrefType::UnaryIndifferent)
+            .iter()
+            .any(|x| p(x).value == v)
+    };
+    let numeric = |v: Symbol| {
+        slot.of(PrefType::NumericIndifferent)
+            .iter()
+            .any(|x| p(x).value == v)
+    };
     let binary = |a: Symbol, b: Symbol| {
         slot.of(PrefType::BinaryIndifferent).iter().any(|x| {
             let (v, r) = (p(x).value, p(x).referent.expect("binary"));
@@ -263,7 +289,10 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
             stage: "indifferent",
         };
     }
-    Semantics { impasse: ImpasseKind::Tie, ..done(cands, "tie") }
+    Semantics {
+        impasse: ImpasseKind::Tie,
+        ..done(cands, "tie")
+    }
 }
 
 /// Non-context slots: every acceptable value that is not rejected, in Soar's order.

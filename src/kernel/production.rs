@@ -189,9 +189,10 @@ impl RhsLowering<'_> {
         match v {
             ast::RhsValue::Var(n) => RhsValue::Var(self.var(n)),
             ast::RhsValue::Const(c) => RhsValue::Const(constant(c, self.syms)),
-            ast::RhsValue::Call(f) => {
-                RhsValue::Call(f.name.clone(), f.args.iter().map(|a| self.value(a)).collect())
-            }
+            ast::RhsValue::Call(f) => RhsValue::Call(
+                f.name.clone(),
+                f.args.iter().map(|a| self.value(a)).collect(),
+            ),
         }
     }
 
@@ -202,12 +203,19 @@ impl RhsLowering<'_> {
         }
     }
 
-    fn make(&mut self, m: &ast::MakeAction, name: &str, out: &mut Vec<Action>) -> Result<(), ProductionError> {
+    fn make(
+        &mut self,
+        m: &ast::MakeAction,
+        name: &str,
+        out: &mut Vec<Action>,
+    ) -> Result<(), ProductionError> {
         let id = self.value(&m.id);
         for a in &m.attrs {
             let mut cur = id.clone();
             let Some((last, steps)) = a.path.split_last() else {
-                return Err(ProductionError::EmptyPath { name: name.to_owned() });
+                return Err(ProductionError::EmptyPath {
+                    name: name.to_owned(),
+                });
             };
             for step in steps {
                 let attr = self.value(step);
@@ -271,7 +279,12 @@ impl Production {
     /// Compile a parsed production.
     pub fn compile(p: &ast::Production, syms: &mut Symbols) -> Result<Production, ProductionError> {
         let lhs = compile_lhs(p, syms)?;
-        let mut low = RhsLowering { syms, lhs: &lhs, extra: Vec::new(), fresh: 0 };
+        let mut low = RhsLowering {
+            syms,
+            lhs: &lhs,
+            extra: Vec::new(),
+            fresh: 0,
+        };
         let mut actions = Vec::new();
         for a in &p.actions {
             match a {

@@ -55,7 +55,10 @@ fn arith(name: &str, args: &[Symbol]) -> Result<Symbol, String> {
         return Err(format!("({name}) needs numbers"));
     }
     if all_int && name != "/" {
-        let ints: Vec<i64> = args.iter().map(|a| if let Symbol::Int(i) = a { *i } else { 0 }).collect();
+        let ints: Vec<i64> = args
+            .iter()
+            .map(|a| if let Symbol::Int(i) = a { *i } else { 0 })
+            .collect();
         let r = match name {
             "+" => ints.iter().fold(0i64, |a, b| a.wrapping_add(*b)),
             "*" => ints.iter().fold(1i64, |a, b| a.wrapping_mul(*b)),
@@ -104,17 +107,53 @@ pub fn is_known(name: &str) -> bool {
 
 /// The functions this kernel implements.
 pub const KNOWN: &[&str] = &[
-    "write", "crlf", "halt", "interrupt", "succeeded", "failed", "+", "-", "*", "/", "div", "mod",
-    "abs", "int", "float", "string", "concat", "make-constant-symbol", "timestamp", "rand-int",
-    "rand-float", "ifeq", "strlen", "trim", "dont-learn", "force-learn", "dc", "min", "max",
-    "sqrt", "sin", "cos", "atan2", "capitalize-symbol", "log", "trace", "exec", "cmd",
+    "write",
+    "crlf",
+    "halt",
+    "interrupt",
+    "succeeded",
+    "failed",
+    "+",
+    "-",
+    "*",
+    "/",
+    "div",
+    "mod",
+    "abs",
+    "int",
+    "float",
+    "string",
+    "concat",
+    "make-constant-symbol",
+    "timestamp",
+    "rand-int",
+    "rand-float",
+    "ifeq",
+    "strlen",
+    "trim",
+    "dont-learn",
+    "force-learn",
+    "dc",
+    "min",
+    "max",
+    "sqrt",
+    "sin",
+    "cos",
+    "atan2",
+    "capitalize-symbol",
+    "log",
+    "trace",
+    "exec",
+    "cmd",
 ];
 
 /// Call function `name` on evaluated arguments.
 pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol>, String> {
     let text = |cx: &FnCtx, s: Symbol| cx.syms.to_text(s);
     let one = |f: &str| -> Result<Symbol, String> {
-        args.first().copied().ok_or_else(|| format!("({f}) needs an argument"))
+        args.first()
+            .copied()
+            .ok_or_else(|| format!("({f}) needs an argument"))
     };
     let r = match name {
         "write" | "log" | "trace" => {
@@ -143,12 +182,18 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
         }
         "+" | "-" | "*" | "/" => arith(name, args)?,
         "div" | "mod" => {
-            let [a, b] = args else { return Err(format!("({name}) needs two integers")) };
+            let [a, b] = args else {
+                return Err(format!("({name}) needs two integers"));
+            };
             let (a, b) = (int(*a, name)?, int(*b, name)?);
             if b == 0 {
                 return Err(format!("({name}) divides by zero"));
             }
-            Symbol::Int(if name == "div" { a.wrapping_div(b) } else { a.wrapping_rem(b) })
+            Symbol::Int(if name == "div" {
+                a.wrapping_div(b)
+            } else {
+                a.wrapping_rem(b)
+            })
         }
         "abs" => match one(name)? {
             Symbol::Int(i) => Symbol::Int(i.wrapping_abs()),
@@ -177,7 +222,9 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
             })
         }
         "atan2" => {
-            let [a, b] = args else { return Err("(atan2) needs two numbers".into()) };
+            let [a, b] = args else {
+                return Err("(atan2) needs two numbers".into());
+            };
             Symbol::float(num(*a, name)?.atan2(num(*b, name)?))
         }
         "int" => match one(name)? {
@@ -217,12 +264,18 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
         "capitalize-symbol" => {
             let t = text(cx, one(name)?);
             let mut c = t.chars();
-            let up: String = c.next().map(|f| f.to_uppercase().chain(c).collect()).unwrap_or_default();
+            let up: String = c
+                .next()
+                .map(|f| f.to_uppercase().chain(c).collect())
+                .unwrap_or_default();
             cx.syms.str(&up)
         }
         "make-constant-symbol" => {
-            let prefix: String =
-                if args.is_empty() { "constant".into() } else { args.iter().map(|a| text(cx, *a)).collect() };
+            let prefix: String = if args.is_empty() {
+                "constant".into()
+            } else {
+                args.iter().map(|a| text(cx, *a)).collect()
+            };
             loop {
                 *cx.gensym += 1;
                 let cand = format!("{prefix}{}", cx.gensym);
@@ -245,7 +298,9 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
         }
         "rand-float" => Symbol::float(cx.rng.random::<f64>()),
         "ifeq" => {
-            let [a, b, t, f] = args else { return Err("(ifeq) needs four arguments".into()) };
+            let [a, b, t, f] = args else {
+                return Err("(ifeq) needs four arguments".into());
+            };
             if a == b { *t } else { *f }
         }
         "strlen" => {
@@ -257,7 +312,11 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
             cx.syms.str(t.trim())
         }
         "dont-learn" | "force-learn" => return Ok(None),
-        "exec" | "cmd" => return Err(format!("({name}) is not available: cognicell runs no external commands")),
+        "exec" | "cmd" => {
+            return Err(format!(
+                "({name}) is not available: cognicell runs no external commands"
+            ));
+        }
         _ => return Err(format!("unknown right-hand-side function ({name})")),
     };
     Ok(Some(r))

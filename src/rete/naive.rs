@@ -126,7 +126,9 @@ fn bound_count(p: &Pattern, b: &[Option<Symbol>]) -> usize {
     for (i, f) in p.fields().iter().enumerate() {
         for t in f.iter() {
             match t {
-                Test::Eq(Operand::Var(v)) if b[*v as usize].is_some() => n += if i == 0 { 4 } else { 2 },
+                Test::Eq(Operand::Var(v)) if b[*v as usize].is_some() => {
+                    n += if i == 0 { 4 } else { 2 }
+                }
                 Test::Eq(Operand::Const(_)) => n += 1,
                 _ => {}
             }
@@ -149,7 +151,9 @@ fn search(
         .max_by_key(|i| (bound_count(pos[*i], b), usize::MAX - i));
     let Some(i) = next else {
         let picked: Vec<usize> = chosen.iter().map(|k| k.expect("assigned")).collect();
-        if all_hold(pos, &picked, wmes, syms, b) && rule.conds.iter().all(|c| negation_holds(c, wmes, syms, b)) {
+        if all_hold(pos, &picked, wmes, syms, b)
+            && rule.conds.iter().all(|c| negation_holds(c, wmes, syms, b))
+        {
             out.push(picked.iter().map(|&k| wmes[k].0).collect());
         }
         return;

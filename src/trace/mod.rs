@@ -116,14 +116,23 @@ pub struct Tracer {
 
 impl Default for Tracer {
     fn default() -> Self {
-        Tracer { watch: 1, text: None, json: None, captured: None, fresh_line: true }
+        Tracer {
+            watch: 1,
+            text: None,
+            json: None,
+            captured: None,
+            fresh_line: true,
+        }
     }
 }
 
 impl Tracer {
     /// A tracer that writes nothing.
     pub fn silent() -> Tracer {
-        Tracer { watch: 0, ..Default::default() }
+        Tracer {
+            watch: 0,
+            ..Default::default()
+        }
     }
 
     /// Send the text trace to `w`.
@@ -143,20 +152,24 @@ impl Tracer {
 
     /// The captured text so far, emptying the buffer.
     pub fn take_captured(&mut self) -> String {
-        self.captured.as_mut().map(std::mem::take).unwrap_or_default()
+        self.captured
+            .as_mut()
+            .map(std::mem::take)
+            .unwrap_or_default()
     }
 
     /// Whether an event needing watch level `level` would go anywhere.
     pub fn wants(&self, level: u8) -> bool {
-        self.json.is_some() || ((self.text.is_some() || self.captured.is_some()) && self.watch >= level)
+        self.json.is_some()
+            || ((self.text.is_some() || self.captured.is_some()) && self.watch >= level)
     }
 
     /// Record an event.
     pub fn emit(&mut self, e: &Event) {
-        if let Some(j) = self.json.as_mut() {
-            if let Ok(line) = serde_json::to_string(e) {
-                let _ = writeln!(j, "{line}");
-            }
+        if let Some(j) = self.json.as_mut()
+            && let Ok(line) = serde_json::to_string(e)
+        {
+            let _ = writeln!(j, "{line}");
         }
         if self.text.is_none() && self.captured.is_none() {
             return;
@@ -198,24 +211,49 @@ pub fn text_line(e: &Event, watch: u8) -> Option<String> {
     match e {
         Event::Output { text } => Some(text.clone()),
         Event::Warning { message } => Some(format!("Warning: {message}\n")),
-        Event::Operator { decision, level, id, name, .. } if watch >= 1 => Some(format!(
+        Event::Operator {
+            decision,
+            level,
+            id,
+            name,
+            ..
+        } if watch >= 1 => Some(format!(
             "{decision:>6}:{}O: {id}{}\n",
             indent(*level),
             name.as_ref().map(|n| format!(" ({n})")).unwrap_or_default()
         )),
-        Event::Substate { decision, level, id, impasse, .. } if watch >= 1 => {
-            Some(format!("{decision:>6}:{}==>S: {id} ({impasse})\n", indent(*level)))
-        }
+        Event::Substate {
+            decision,
+            level,
+            id,
+            impasse,
+            ..
+        } if watch >= 1 => Some(format!(
+            "{decision:>6}:{}==>S: {id} ({impasse})\n",
+            indent(*level)
+        )),
         Event::Phase { phase, .. } if watch >= 2 => Some(format!("--- {phase} phase ---\n")),
-        Event::Firing { production, retract, .. } if watch >= 3 => {
-            Some(format!("{} {production}\n", if *retract { "Retracting" } else { "Firing" }))
-        }
-        Event::Wme { add, timetag, text } if watch >= 4 => {
-            Some(format!("{}: ({timetag}: {})\n", if *add { "=>WM" } else { "<=WM" }, &text[1..text.len() - 1]))
-        }
-        Event::Preference { add, text, production } if watch >= 5 => {
-            Some(format!("{} {text} ({production})\n", if *add { "-->" } else { "<--" }))
-        }
+        Event::Firing {
+            production,
+            retract,
+            ..
+        } if watch >= 3 => Some(format!(
+            "{} {production}\n",
+            if *retract { "Retracting" } else { "Firing" }
+        )),
+        Event::Wme { add, timetag, text } if watch >= 4 => Some(format!(
+            "{}: ({timetag}: {})\n",
+            if *add { "=>WM" } else { "<=WM" },
+            &text[1..text.len() - 1]
+        )),
+        Event::Preference {
+            add,
+            text,
+            production,
+        } if watch >= 5 => Some(format!(
+            "{} {text} ({production})\n",
+            if *add { "-->" } else { "<--" }
+        )),
         _ => None,
     }
 }
