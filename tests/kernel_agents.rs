@@ -67,7 +67,7 @@ fn counting_agent_counts_to_its_limit_and_halts() {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/agents/count.soar");
     let (r, a, trace) = run_with(&p, Box::new(Rete::new()), Some(100));
     assert_eq!(r, StopReason::Halted);
-    // initialize + 10 increments; the halt fires while proposing the twelfth decision
+    // initialize + 10 increments; the halt fires in the apply phase of the eleventh decision
     assert_eq!(a.stats.decisions, 11);
     assert!(trace.contains("count: 10"), "{trace}");
     assert!(trace.contains("    11:    O: O11 (increment)"), "{trace}");
@@ -81,33 +81,38 @@ fn same_seed_gives_an_identical_trace() {
     assert_eq!(t1, t2);
 }
 
+/// A decision line without the operator's identifier number, which depends on the order
+/// in which a matcher reports simultaneous matches (see ARCHITECTURE.md, kernel/).
+fn unnumbered(line: &str) -> String {
+    let mut out = String::new();
+    let mut in_id = false;
+    for c in line.chars() {
+        if in_id && c.is_ascii_digit() {
+            continue;
+        }
+        in_id = c == 'O' || c == 'S';
+        out.push(c);
+    }
+    out
+}
+
 #[test]
 fn towers_of_hanoi_first_decisions_follow_soars_trace_with_both_matchers() {
-    let Some(p) = shared("soar-unit/FunctionalTests_testTowersOfHanoi.soar") else {
-        return;
-    };
-    let Some(expected) = shared("traces/towers-of-hanoi.watch1.txt") else {
-        return;
-    };
+    let Some(p) = shared("soar-unit/FunctionalTests_testTowersOfHanoi.soar") else { return };
+    let Some(expected) = shared("traces/towers-of-hanoi.watch1.txt") else { return };
     let expected = std::fs::read_to_string(expected).expect("trace");
     let decisions = |t: &str| -> Vec<String> {
         t.lines()
-            .filter(|l| {
-                l.trim_start()
-                    .chars()
-                    .next()
-                    .is_some_and(|c| c.is_ascii_digit())
-            })
-            .map(str::to_owned)
+            .filter(|l| l.trim_start().chars().next().is_some_and(|c| c.is_ascii_digit()))
+            .map(unnumbered)
             .collect()
     };
-    let want: Vec<String> = decisions(&expected).into_iter().take(3).collect();
-    for m in [
-        Box::new(Rete::new()) as Box<dyn Matcher>,
-        Box::new(NaiveMatcher::new()),
-    ] {
-        let (r, _, t) = run_with(&p, m, Some(3));
+    let want: Vec<String> = decisions(&expected).into_iter().take(9).collect();
+    // The brute-force matcher recomputes every match after each WME change: three
+    // decisions of it are enough to cross-check the RETE here.
+    for (m, n) in [(Box::new(Rete::new()) as Box<dyn Matcher>, 9), (Box::new(NaiveMatcher::new()), 3)] {
+        let (r, _, t) = run_with(&p, m, Some(n));
         assert_eq!(r, StopReason::DecisionLimit);
-        assert_eq!(decisions(&t), want);
+        assert_eq!(decisions(&t), want[..n]);
     }
 }

@@ -77,7 +77,7 @@ impl Default for Settings {
 /// Counters, as Soar's `stats` reports them.
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct Stats {
-    /// Decision cycles completed.
+    /// Decision phases run (what Soar's `stats` calls decisions).
     pub decisions: u64,
     /// Elaboration cycles.
     pub elaboration_cycles: u64,
@@ -215,6 +215,8 @@ pub struct Agent {
     pub(super) changes: Vec<MatchChange>,
     /// The goal stack outgrew `max-goal-depth`.
     pub(super) goal_depth_exceeded: bool,
+    /// Whole decision cycles completed (through the output phase).
+    pub(super) cycles: u64,
     /// Warnings produced while running (bad RHS calls, max elaborations).
     pub warnings: Vec<String>,
 }
@@ -264,6 +266,7 @@ impl Agent {
             output_link: known.nil,
             changes: Vec::new(),
             goal_depth_exceeded: false,
+            cycles: 0,
             warnings: Vec::new(),
         };
         a.create_goal(None, ImpasseKind::None, None, &[]);
@@ -546,6 +549,14 @@ impl Agent {
     pub(super) fn take_matches(&mut self) {
         let mut changes = std::mem::take(&mut self.changes);
         self.matcher.take_changes(&mut changes);
+        // Soar's RETE activates the productions added last first when one WME change
+        // completes several matches; its match lists are then fired newest first. Order
+        // the matches of one change the same way, whatever order the matcher found them in,
+        // so that instantiations fire (and name new identifiers) in Soar's order.
+        changes.sort_by_key(|c| match c {
+            MatchChange::Retract { .. } => (0, u32::MAX),
+            MatchChange::Assert { rule, .. } => (1, u32::MAX - self.load_order(*rule)),
+        });
         for c in changes.drain(..) {
             match c {
                 MatchChange::Assert { rule, token } => {
@@ -576,6 +587,11 @@ impl Agent {
             }
         }
         self.changes = changes;
+    }
+
+    /// The position of a rule's production in load order.
+    fn load_order(&self, rule: RuleId) -> u32 {
+        self.by_rule.get(&rule).map(|p| *p as u32).unwrap_or(0)
     }
 
     /// The goal an instantiation matches at: the deepest state among its WMEs' identifiers.
@@ -675,7 +691,7 @@ impl Agent {
                         None => return Err(format!("an argument of ({name}) has no value")),
                     }
                 }
-                let decisions = self.stats.decisions + 1;
+                let decisions = self.stats.decisions;
                 let mut cx = FnCtx {
                     syms: &mut self.syms,
                     rng: &mut self.rng,

@@ -274,7 +274,7 @@ impl Agent {
                     .map(|c| self.candidate(s, self.pref(*c).value))
                     .collect();
                 let e = Event::Operator {
-                    decision: self.stats.decisions + 1,
+                    decision: self.stats.decisions,
                     level: self.goals[g].level,
                     id: self.syms.display(value).to_string(),
                     name: self.operator_name(value),
@@ -314,7 +314,7 @@ impl Agent {
                 .map(|c| self.syms.display(self.pref(*c).value).to_string())
                 .collect();
             let e = Event::Substate {
-                decision: self.stats.decisions + 1,
+                decision: self.stats.decisions,
                 level: self.goals[g].level,
                 id: self.syms.display(sub.id).to_string(),
                 impasse: what,
@@ -590,7 +590,7 @@ impl Agent {
         if self.tracer.wants(2) {
             let e = Event::Phase {
                 phase: p.name(),
-                decision: self.stats.decisions + 1,
+                decision: self.stats.decisions,
             };
             self.tracer.emit(&e);
         }
@@ -608,6 +608,7 @@ impl Agent {
                 self.phase = Phase::Decide;
             }
             Phase::Decide => {
+                self.stats.decisions += 1;
                 self.decide_context_slots();
                 self.flush_wm();
                 self.decide_non_context_slots();
@@ -619,7 +620,7 @@ impl Agent {
                 self.phase = Phase::Output;
             }
             Phase::Output => {
-                self.stats.decisions += 1;
+                self.cycles += 1;
                 self.phase = Phase::Input;
             }
         }
