@@ -10,6 +10,20 @@
 //! [`Product::unit_mm`]). Parts not in the [`PartTable`] (wheels, axles, slopes, ...) are an
 //! error naming file, line and part, or are skipped and listed with
 //! [`LdrawOptions::skip_unknown`].
+//!
+//! # The shared LEGO models (`../shared/models/`)
+//! - `ldraw/colored_8x8.ldr`: an 8x8 plate with two layers of sixteen 2x2 bricks; loads
+//!   fully (33 components; 43,046,722 = 1 + 3^16 states under the basic rule: the empty
+//!   state, then the plate with sixteen independent two-brick columns on it).
+//! - `ldraw/quad_nested.mpd`: sub-models three deep (plate 8x8, four 4x4 plates, sixteen
+//!   2x2 bricks, sixty-four 1x1 bricks); loads fully (85 components).
+//! - `ldraw/tractor.mpd`: a small tractor; wheels, tyres, axle holders and a round brick are
+//!   not boxes, so only the 8 chassis plates and bricks load with `skip_unknown`.
+//! - `ldraw/8028-1_-_TIE_Fighter_-_Mini.mpd`: mostly Technic and round parts; 4 boxes load
+//!   with `skip_unknown`.
+//! - `stablelego/*.json` (StableLego): brick layouts as step → {x, y, z, brick_id, ori}
+//!   with a human assembly order, and `lego_library.json` (brick footprints); not read
+//!   here yet — the step order would make a reference sequence.
 
 use super::product::{Component, Product, ProductError};
 use nalgebra::{Matrix3, Point3, Rotation3, UnitQuaternion, Vector3};

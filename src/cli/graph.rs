@@ -2,6 +2,7 @@
 //! a large one (`graph stats`).
 
 use crate::cell::file::load_product;
+use crate::cell::ldraw::{self, LdrawOptions, PartTable};
 use crate::cell::{ModelSpec, Product};
 use crate::planner::{Criteria, EnumerateOptions, Method, StateGraph, enumerate};
 use clap::{Args, Subcommand, ValueEnum};
@@ -45,6 +46,10 @@ pub struct ProductSource {
     /// strategies) or a TOML file; hard criteria remove edges.
     #[arg(long, default_value = "basic")]
     pub criteria: String,
+    /// LDraw files: leave out parts without a known box size (listed on stderr) instead of
+    /// failing.
+    #[arg(long)]
+    pub skip_unknown_parts: bool,
 }
 
 /// Sub-commands of `cognicell graph`.
@@ -87,10 +92,33 @@ fn runtime_error(message: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(1)
 }
 
+/// Read an LDraw file leaving out unknown parts (other formats as usual).
+fn load_lenient(path: &std::path::Path) -> Result<Product, ExitCode> {
+    let is_ldraw = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("ldr") || e.eq_ignore_ascii_case("mpd"));
+    if !is_ldraw {
+        return load_product(path).map_err(input_error);
+    }
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| input_error(format!("{file}: {e}")))?;
+    let options = LdrawOptions { skip_unknown: true };
+    let model =
+        ldraw::parse_with(&text, &file, &PartTable::builtin(), options).map_err(input_error)?;
+    for s in &model.skipped {
+        eprintln!(
+            "warning: {file}:{}: skipped `{}` ({})",
+            s.line, s.part, s.reason
+        );
+    }
+    Ok(model.product)
+}
+
 /// Read the product and criteria named on the command line.
 pub fn load(source: &ProductSource) -> Result<(Product, Criteria), ExitCode> {
     let product = match (&source.model, &source.product) {
         (Some(m), _) => m.parse::<ModelSpec>().map_err(input_error)?.generate(),
+        (None, Some(path)) if source.skip_unknown_parts => load_lenient(path)?,
         (None, Some(path)) => load_product(path).map_err(input_error)?,
         (None, None) => return Err(input_error("give --model <name> or --product <file>")),
     };

@@ -22,7 +22,7 @@ pub enum Command {
     /// Print the version and the built-in knowledge levels.
     Version,
     /// Draw a product's assembly state graph (DOT or SVG), or count it (`graph stats`).
-    Graph(graph::GraphArgs),
+    Graph(Box<graph::GraphArgs>),
 }
 
 /// Parse the process arguments, run the command and return its exit code.

@@ -37,8 +37,13 @@ pub struct PlannerOptions {
     /// Largest component group of the pattern database (at most 20).
     pub group_size: usize,
     /// Search expansions per query before the remaining first steps are completed
-    /// greedily (heuristic mode; exact mode rarely needs many).
+    /// by beam search (heuristic mode; exact mode rarely needs many). Each expansion keeps
+    /// about n search nodes of ~150 bytes: the default (5,000) bounds a query's memory to
+    /// roughly 40 MB for 48 components.
     pub node_budget: u64,
+    /// Width of the beam search that completes the first steps left open when the node
+    /// budget runs out (1 = greedy).
+    pub beam_width: usize,
 }
 
 impl Default for PlannerOptions {
@@ -47,7 +52,8 @@ impl Default for PlannerOptions {
             mode: PrepMode::Auto,
             memory_budget: 1 << 30,
             group_size: MAX_GROUP,
-            node_budget: 200_000,
+            node_budget: 5_000,
+            beam_width: 32,
         }
     }
 }
@@ -131,6 +137,10 @@ pub struct Suggestion {
     pub name: String,
     /// Cost of the whole continuation.
     pub cost: f64,
+    /// A lower bound on the cost of the best continuation with this first step: the cost
+    /// itself when the search was exact; from the open search frontier when the heuristic
+    /// search ran out of budget (`None` if that bound is about a different progress).
+    pub lower_bound: Option<f64>,
     /// Whether the first step is manual (the human places it).
     pub manual: bool,
     /// Reachable progress: components placed when the continuation runs out of available
@@ -238,6 +248,8 @@ fn prepare<S: StateSet>(
                 _ if sparse_bytes <= options.memory_budget => PrepMode::Sparse,
                 _ => PrepMode::Heuristic,
             }
+        } else if dense_fits {
+            PrepMode::Dense
         } else {
             PrepMode::Sparse
         };
@@ -448,14 +460,14 @@ impl Planner {
         let start = Instant::now();
         self.check_built(&query.built)?;
         let avail = self.avail(&query.built, &query.available)?;
-        let budget = self.options.node_budget;
+        let budget = (self.options.node_budget, self.options.beam_width);
         let (outcome, scale, unit) = with_core!(&self.inner, core => {
             let bound = match &core.store {
                 Store::Exact(t) => Bound::Exact(t),
                 Store::Heuristic(p) => Bound::Pdb(p),
             };
             let s0 = query.built.to_state();
-            let out = search(&core.model, bound, &avail, s0, query.last_agent, query.k, budget);
+            let out = search(&core.model, bound, &avail, (s0, query.last_agent), query.k, budget);
             (out, core.model.deficit_scale(), core.model.unit_milli)
         });
         let to_cost = |units: u64| (units * unit) as f64 / 1000.0;
@@ -469,6 +481,13 @@ impl Planner {
                 component: ComponentId(f.c1 as u32),
                 name: self.names[f.c1].clone(),
                 cost: to_cost(f.key % scale),
+                lower_bound: match f.bound {
+                    None => Some(to_cost(f.key % scale)),
+                    Some((rho, key)) if rho == f.rho && key / scale == f.key / scale => {
+                        Some(to_cost(key % scale))
+                    }
+                    Some(_) => None,
+                },
                 manual: f.steps.first().is_some_and(|s| s.agent == Agent::Human),
                 progress: f.rho as usize,
                 final_progress: (n - f.key / scale) as usize,

@@ -7,8 +7,8 @@
 //! - **bitmap** (any hard criteria, n ≤ 32): a forward sweep over states in increasing
 //!   numeric order with a dense visited bit-vector of 2^n bits (2 MB for n = 24); adding a
 //!   component only increases the number, so every predecessor is swept first;
-//! - **layers** (any n): breadth-first by number of placed components, each layer sorted
-//!   and deduplicated, keeping two layers in memory.
+//! - **layers** (any n): breadth-first by number of placed components, each layer
+//!   deduplicated in a hash set, keeping two layers in memory.
 //!
 //! Edges are counted per state as the popcount of the set of enabled components.
 
@@ -16,6 +16,7 @@ use super::bits::{Bits, StateSet};
 use super::criteria::Criteria;
 use super::error::PlanError;
 use super::model::StepModel;
+use super::tables::FastHasher;
 use crate::cell::Product;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -143,6 +144,8 @@ pub fn enumerate(
 
 type Counts = (u64, u64, Vec<u64>, u64);
 
+type FastSet<S> = std::collections::HashSet<S, std::hash::BuildHasherDefault<FastHasher>>;
+
 /// Number of enabled (and allowed) successors of `s`.
 #[inline]
 fn out_degree<S: StateSet>(m: &StepModel<S>, s: S) -> u64 {
@@ -235,22 +238,22 @@ fn layers<S: StateSet>(m: &StepModel<S>, max_states: u64) -> Result<Counts, Plan
                 hint: "the graph is too large to enumerate",
             });
         }
-        let mut next: Vec<S> = Vec::new();
+        let mut next: FastSet<S> = FastSet::default();
         for &s in &layer {
             m.candidates(s).for_each(|c| {
                 if !m.has_hard || m.rate(s, c).is_some() {
-                    next.push(s.with(c));
+                    next.insert(s.with(c));
                     edges += 1;
                 }
             });
-            peak = peak.max((layer.capacity() + next.capacity()) as u64 * size);
         }
+        // a hash set entry costs about its key plus a control byte, at most 8/7 full
+        let set_bytes = next.capacity() as u64 * (size + 1);
+        peak = peak.max(layer.capacity() as u64 * size + set_bytes + next.len() as u64 * size);
         if next.is_empty() {
             break;
         }
-        next.sort_unstable();
-        next.dedup();
-        layer = next;
+        layer = next.into_iter().collect();
     }
     counts.resize(m.n + 1, 0);
     Ok((states, edges, counts, peak))

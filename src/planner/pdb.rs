@@ -25,10 +25,12 @@ struct Group {
     scale: u64,
 }
 
-/// The pattern database.
+/// The pattern database: two partitions into groups (the second shifted by half a group,
+/// so that components on a boundary of one are inside a group of the other); the bound
+/// is the larger of the two sums, each a lower bound.
 #[derive(Clone, Debug)]
 pub(crate) struct Pdb {
-    groups: Vec<Group>,
+    partitions: Vec<Vec<Group>>,
     /// The global key scale M.
     scale: u64,
     /// Bytes of all group tables.
@@ -40,16 +42,40 @@ impl Pdb {
     pub fn new<S: StateSet>(m: &StepModel<S>, max_group: usize) -> Pdb {
         let max_group = max_group.clamp(1, MAX_GROUP);
         let count = m.n.div_ceil(max_group).max(1);
-        let mut groups = Vec::with_capacity(count);
-        let mut lo = 0;
-        for g in 0..count {
-            let len = m.n / count + usize::from(g < m.n % count);
-            groups.push(group_table(m, lo, len));
-            lo += len;
+        let sizes: Vec<usize> = (0..count)
+            .map(|g| m.n / count + usize::from(g < m.n % count))
+            .collect();
+        let mut partitions = vec![sizes.clone()];
+        if count > 1 {
+            // the same groups shifted by half of the first one
+            let half = sizes[0] / 2;
+            let mut shifted = vec![half];
+            shifted.extend(sizes[..count - 1].iter().copied());
+            shifted.push(sizes[count - 1] - half);
+            shifted.retain(|&s| s > 0);
+            partitions.push(shifted);
         }
-        let bytes = groups.iter().map(|g| g.keys.len() as u64 * 8).sum();
+        let partitions: Vec<Vec<Group>> = partitions
+            .into_iter()
+            .map(|sizes| {
+                let mut lo = 0;
+                sizes
+                    .into_iter()
+                    .map(|len| {
+                        let g = group_table(m, lo, len);
+                        lo += len;
+                        g
+                    })
+                    .collect()
+            })
+            .collect();
+        let bytes = partitions
+            .iter()
+            .flatten()
+            .map(|g| g.keys.len() as u64 * 8)
+            .sum();
         Pdb {
-            groups,
+            partitions,
             scale: m.deficit_scale(),
             bytes,
         }
@@ -57,22 +83,34 @@ impl Pdb {
 
     /// A lower bound on the key (deficit·M + remaining cost) of state `s`.
     pub fn key<S: StateSet>(&self, s: S) -> u64 {
-        let (mut deficit, mut cost) = (0u64, 0u64);
-        for g in &self.groups {
-            let k = g.keys[s.extract(g.lo, g.len) as usize];
-            deficit += k / g.scale;
-            cost += k % g.scale;
-        }
-        deficit * self.scale + cost
+        let sum = |groups: &[Group]| {
+            let (mut deficit, mut cost) = (0u64, 0u64);
+            for g in groups {
+                let k = g.keys[s.extract(g.lo, g.len) as usize];
+                deficit += k / g.scale;
+                cost += k % g.scale;
+            }
+            deficit * self.scale + cost
+        };
+        self.partitions.iter().map(|p| sum(p)).max().unwrap_or(0)
     }
 
     /// A description for reports.
     pub fn describe(&self) -> String {
-        let sizes: Vec<String> = self.groups.iter().map(|g| g.len.to_string()).collect();
+        let parts: Vec<String> = self
+            .partitions
+            .iter()
+            .map(|p| {
+                p.iter()
+                    .map(|g| g.len.to_string())
+                    .collect::<Vec<_>>()
+                    .join("+")
+            })
+            .collect();
         format!(
-            "pattern database over {} groups of consecutive components ({}), relaxed outside each group",
-            self.groups.len(),
-            sizes.join("+")
+            "pattern database: max of {} partitions into groups of consecutive components ({}), each group solved exactly with the rest relaxed",
+            parts.len(),
+            parts.join(" and ")
         )
     }
 }

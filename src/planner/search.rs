@@ -129,6 +129,9 @@ pub(crate) struct Found {
     pub key: u64,
     pub steps: Vec<RawStep>,
     pub exact: bool,
+    /// For inexact results: the optimistic (ρ, key) of the open path the greedy completion
+    /// started from, which bounds every continuation with this first step.
+    pub bound: Option<(u32, u64)>,
 }
 
 /// The outcome of one query.
@@ -331,39 +334,60 @@ impl<'a, S: StateSet> Search<'a, S> {
             key: item.f,
             steps,
             exact,
+            bound: None,
         }
     }
 
-    /// Follow the best child from a node until its path is complete.
-    fn greedy(&mut self, mut idx: u32) -> Found {
-        loop {
-            let node = &self.nodes[idx as usize];
-            let kids = self.children(idx);
-            if kids.is_empty() {
-                let node = node.clone();
-                let (rho, f) = self.terminal(&node);
-                let item = self.item_for(node, rho, f, true);
-                return self.record(&item, false);
+    /// Beam search from node `start`: keep the `width` best open paths per depth (merged
+    /// by search state), return the best complete path met. Width 1 is a greedy descent.
+    fn beam(&mut self, start: u32, width: usize) -> Found {
+        let optimistic = |i: &Item| (i.rho, std::cmp::Reverse(i.f));
+        let mut level = vec![start];
+        let mut best: Option<Item> = None;
+        while !level.is_empty() {
+            let mut next: Vec<Item> = Vec::new();
+            let mut seen: FastMap<(S, Phase, Option<Agent>, Vec<u16>), usize> = FastMap::default();
+            for idx in level {
+                let kids = self.children(idx);
+                if kids.is_empty() {
+                    let node = self.nodes[idx as usize].clone();
+                    let (rho, f) = self.terminal(&node);
+                    let item = self.item_for(node, rho, f, true);
+                    if best.is_none_or(|b| item > b) {
+                        best = Some(item);
+                    }
+                    continue;
+                }
+                for kid in kids {
+                    let (rho, f, complete) = self.evaluate(&kid);
+                    let key = (kid.s, kid.phase, kid.agent, kid.counts.clone());
+                    let item = self.item_for(kid, rho, f, complete);
+                    if complete {
+                        if best.is_none_or(|b| item > b) {
+                            best = Some(item);
+                        }
+                        continue;
+                    }
+                    match seen.get(&key) {
+                        Some(&i) if next[i] >= item => {}
+                        Some(&i) => next[i] = item,
+                        None => {
+                            seen.insert(key, next.len());
+                            next.push(item);
+                        }
+                    }
+                }
             }
-            let best = kids
-                .into_iter()
-                .map(|k| {
-                    let (rho, f, complete) = self.evaluate(&k);
-                    (rho, f, complete, k)
-                })
-                .max_by(|a, b| {
-                    a.0.cmp(&b.0)
-                        .then(b.1.cmp(&a.1))
-                        .then(b.3.comp.cmp(&a.3.comp))
-                })
-                .expect("at least one child");
-            let (rho, f, complete, kid) = best;
-            let item = self.item_for(kid, rho, f, complete);
-            if complete {
-                return self.record(&item, false);
+            next.sort_by(|a, b| b.cmp(a));
+            next.truncate(width.max(1));
+            if let Some(b) = &best {
+                // bounds are optimistic: paths that cannot beat the best complete one go
+                next.retain(|i| optimistic(i) > optimistic(b));
             }
-            idx = item.node;
+            level = next.iter().map(|i| i.node).collect();
         }
+        let best = best.expect("every descent ends in a complete path");
+        self.record(&best, false)
     }
 
     fn item_for(&mut self, node: Node<S>, rho: u32, f: u64, complete: bool) -> Item {
@@ -425,11 +449,11 @@ pub(crate) fn search<S: StateSet>(
     m: &StepModel<S>,
     bound: Bound<'_, S>,
     avail: &Avail,
-    s0: S,
-    prev: Option<Agent>,
+    start: (S, Option<Agent>),
     k: usize,
-    node_budget: u64,
+    (node_budget, beam_width): (u64, usize),
 ) -> Outcome {
+    let (s0, prev) = start;
     let mut sr = Search {
         m,
         bound,
@@ -462,6 +486,11 @@ pub(crate) fn search<S: StateSet>(
     sr.nodes.push(root);
     for kid in sr.children(0) {
         sr.push(kid);
+    }
+    // the depth-1 node of every first step, where a beam search starts when the budget ends
+    let mut first_node = vec![None; m.n];
+    for (i, node) in sr.nodes.iter().enumerate().skip(1) {
+        first_node[node.c1 as usize] = Some(i as u32);
     }
     let mut found: Vec<Found> = Vec::new();
     let mut done = vec![false; m.n];
@@ -503,11 +532,11 @@ pub(crate) fn search<S: StateSet>(
                 continue;
             }
             seen[c1] = true;
-            let f = if item.complete {
-                sr.record(&item, false)
-            } else {
-                sr.greedy(item.node)
+            let mut f = match (item.complete, first_node[c1]) {
+                (false, Some(start)) => sr.beam(start, beam_width),
+                _ => sr.record(&item, false),
             };
+            f.bound = Some((item.rho, item.f));
             found.push(f);
         }
     }
