@@ -100,12 +100,17 @@ pub fn run() -> Vec<(String, f64, String)> {
         let (secs, plan) = time(5, || planner.suggest(&q));
         let note = match plan {
             Ok(p) => format!(
-                "{}; prep {:.3} s, {} bytes; {} expansions, exact: {}",
+                "{}; prep {:.3} s, {} bytes; {} expansions, exact: {}; best cost {} (lower bound {})",
                 planner.preparation().heuristic,
                 prep,
                 planner.preparation().bytes,
                 p.expansions,
-                p.exact
+                p.exact,
+                p.suggestions.first().map_or(f64::NAN, |s| s.cost),
+                p.suggestions
+                    .first()
+                    .and_then(|s| s.lower_bound)
+                    .map_or("unknown".to_string(), |b| b.to_string()),
             ),
             Err(e) => e.to_string(),
         };

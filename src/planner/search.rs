@@ -390,6 +390,37 @@ impl<'a, S: StateSet> Search<'a, S> {
         self.record(&best, false)
     }
 
+    /// After the node budget: complete the best remaining first steps (in order of their
+    /// best open path) by beam search from their first node, recording the open bound.
+    fn complete_open(
+        &mut self,
+        found: &mut Vec<Found>,
+        k: usize,
+        done: &[bool],
+        first_node: &[Option<u32>],
+        beam_width: usize,
+    ) {
+        let mut open: Vec<Item> = std::mem::take(&mut self.heap).into_sorted_vec();
+        open.reverse();
+        let mut seen = done.to_vec();
+        for item in open {
+            let c1 = item.c1 as usize;
+            if found.len() >= k {
+                break;
+            }
+            if seen[c1] {
+                continue;
+            }
+            seen[c1] = true;
+            let mut f = match (item.complete, first_node[c1]) {
+                (false, Some(start)) => self.beam(start, beam_width),
+                _ => self.record(&item, false),
+            };
+            f.bound = Some((item.rho, item.f));
+            found.push(f);
+        }
+    }
+
     fn item_for(&mut self, node: Node<S>, rho: u32, f: u64, complete: bool) -> Item {
         self.seq += 1;
         let item = Item {
@@ -519,26 +550,7 @@ pub(crate) fn search<S: StateSet>(
         sr.expand(item.node);
     }
     if found.len() < k && !exact {
-        // best open path per remaining first step, in heap order
-        let mut open: Vec<Item> = std::mem::take(&mut sr.heap).into_sorted_vec();
-        open.reverse();
-        let mut seen = done.clone();
-        for item in open {
-            let c1 = item.c1 as usize;
-            if found.len() >= k {
-                break;
-            }
-            if seen[c1] {
-                continue;
-            }
-            seen[c1] = true;
-            let mut f = match (item.complete, first_node[c1]) {
-                (false, Some(start)) => sr.beam(start, beam_width),
-                _ => sr.record(&item, false),
-            };
-            f.bound = Some((item.rho, item.f));
-            found.push(f);
-        }
+        sr.complete_open(&mut found, k, &done, &first_node, beam_width);
     }
     found.sort_by(|a, b| {
         b.rho
