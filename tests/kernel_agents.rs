@@ -98,19 +98,31 @@ fn unnumbered(line: &str) -> String {
 
 #[test]
 fn towers_of_hanoi_first_decisions_follow_soars_trace_with_both_matchers() {
-    let Some(p) = shared("soar-unit/FunctionalTests_testTowersOfHanoi.soar") else { return };
-    let Some(expected) = shared("traces/towers-of-hanoi.watch1.txt") else { return };
+    let Some(p) = shared("soar-unit/FunctionalTests_testTowersOfHanoi.soar") else {
+        return;
+    };
+    let Some(expected) = shared("traces/towers-of-hanoi.watch1.txt") else {
+        return;
+    };
     let expected = std::fs::read_to_string(expected).expect("trace");
     let decisions = |t: &str| -> Vec<String> {
         t.lines()
-            .filter(|l| l.trim_start().chars().next().is_some_and(|c| c.is_ascii_digit()))
+            .filter(|l| {
+                l.trim_start()
+                    .chars()
+                    .next()
+                    .is_some_and(|c| c.is_ascii_digit())
+            })
             .map(unnumbered)
             .collect()
     };
     let want: Vec<String> = decisions(&expected).into_iter().take(9).collect();
     // The brute-force matcher recomputes every match after each WME change: three
     // decisions of it are enough to cross-check the RETE here.
-    for (m, n) in [(Box::new(Rete::new()) as Box<dyn Matcher>, 9), (Box::new(NaiveMatcher::new()), 3)] {
+    for (m, n) in [
+        (Box::new(Rete::new()) as Box<dyn Matcher>, 9),
+        (Box::new(NaiveMatcher::new()), 3),
+    ] {
         let (r, _, t) = run_with(&p, m, Some(n));
         assert_eq!(r, StopReason::DecisionLimit);
         assert_eq!(decisions(&t), want[..n]);

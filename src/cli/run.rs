@@ -138,7 +138,10 @@ pub fn run(args: &RunArgs) -> ExitCode {
     }
     let _ = out.flush();
     match reason {
-        StopReason::Halted | StopReason::Succeeded | StopReason::Interrupted => ExitCode::SUCCESS,
+        StopReason::Halted
+        | StopReason::Succeeded
+        | StopReason::Interrupted
+        | StopReason::EnvironmentDone => ExitCode::SUCCESS,
         StopReason::Failed | StopReason::GoalDepthExceeded => ExitCode::from(1),
         StopReason::DecisionLimit => ExitCode::from(3),
     }
@@ -152,5 +155,6 @@ fn reason_text(r: StopReason) -> &'static str {
         StopReason::Interrupted => "interrupted",
         StopReason::DecisionLimit => "decision limit reached",
         StopReason::GoalDepthExceeded => "max-goal-depth exceeded",
+        StopReason::EnvironmentDone => "environment finished",
     }
 }

@@ -116,6 +116,8 @@ pub enum StopReason {
     DecisionLimit,
     /// The goal stack grew past `max-goal-depth`.
     GoalDepthExceeded,
+    /// The environment reported that it is finished.
+    EnvironmentDone,
 }
 
 #[derive(Clone, Debug)]
@@ -537,6 +539,19 @@ impl Agent {
     pub fn remove_input(&mut self, w: WmeId) {
         self.wm_remove(w);
         self.flush_wm();
+    }
+
+    /// The WMEs whose identifier is `id`: `(attribute, value, wme)` in timetag order
+    /// (what an environment reads under the output link).
+    pub fn children(&self, id: Symbol) -> Vec<(Symbol, Symbol, WmeId)> {
+        let mut v: Vec<(u64, Symbol, Symbol, WmeId)> = self
+            .wm
+            .iter()
+            .filter(|(_, w)| w.id == id && !w.acceptable)
+            .map(|(i, w)| (w.timetag, w.attr, w.value, i))
+            .collect();
+        v.sort_by_key(|x| x.0);
+        v.into_iter().map(|(_, a, b, c)| (a, b, c)).collect()
     }
 
     /// A new identifier for input structures (level 1).

@@ -596,13 +596,22 @@ impl Agent {
         }
     }
 
-    /// Run one phase.
+    /// Run one phase with no environment.
     pub fn step_phase(&mut self) {
+        self.step_phase_in(&mut crate::env::Nothing);
+    }
+
+    /// Run one phase; the input and output phases call `env`.
+    pub fn step_phase_in(&mut self, env: &mut dyn crate::env::Environment) {
         let start = Instant::now();
         let p = self.phase;
         self.emit_phase(p);
         match p {
-            Phase::Input => self.phase = Phase::Propose,
+            Phase::Input => {
+                env.input(self);
+                self.flush_wm();
+                self.phase = Phase::Propose;
+            }
             Phase::Propose => {
                 self.elaborate(false);
                 self.phase = Phase::Decide;
@@ -620,6 +629,8 @@ impl Agent {
                 self.phase = Phase::Output;
             }
             Phase::Output => {
+                env.output(self);
+                self.flush_wm();
                 self.cycles += 1;
                 self.phase = Phase::Input;
             }
@@ -630,6 +641,12 @@ impl Agent {
     /// Run whole decision cycles until a stop, or `n` decisions (stopping after the
     /// `stop-phase`, as Soar's `run N` does).
     pub fn run(&mut self, n: Option<u64>) -> StopReason {
+        self.run_in(&mut crate::env::Nothing, n)
+    }
+
+    /// Run decision cycles against an environment, until a stop, `n` decisions, or the
+    /// environment says it is done (checked after each output phase).
+    pub fn run_in(&mut self, env: &mut dyn crate::env::Environment, n: Option<u64>) -> StopReason {
         let mut decided = 0u64;
         let mut first = true;
         loop {
@@ -658,7 +675,11 @@ impl Agent {
             if self.phase == Phase::Decide {
                 decided += 1;
             }
-            self.step_phase();
+            let was_output = self.phase == Phase::Output;
+            self.step_phase_in(env);
+            if was_output && env.done() {
+                return StopReason::EnvironmentDone;
+            }
         }
     }
 }
