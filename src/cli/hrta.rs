@@ -1,9 +1,10 @@
 //! `cognicell hrta ...`: simulate a human-robot workplace from its TOML file (timeline,
 //! totals, fitness; CSV, JSON, SVG and HTML pictures). A thin layer over `crate::hrta`.
 
+use crate::hrta::optimize::{self, Method, ga::GaParams};
 use crate::hrta::report::Report;
 use crate::hrta::{self, Allocation, HrtaError, Weights, Workplace};
-use clap::{Args, Subcommand};
+use clap::{Args, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -12,6 +13,69 @@ use std::process::ExitCode;
 pub enum HrtaCommand {
     /// Simulate one cycle of a workplace and report timeline, walking, waiting and fitness.
     Simulate(SimulateArgs),
+    /// Find the best task allocation (two-layer GA or exhaustive search).
+    Optimize(OptimizeArgs),
+}
+
+/// Search methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Paper 2's two-layer genetic algorithm.
+    Ga,
+    /// Every distribution and every feasible order (small workplaces).
+    Exhaustive,
+}
+
+/// `cognicell hrta optimize`.
+#[derive(Args, Debug)]
+pub struct OptimizeArgs {
+    /// The workplace file (TOML).
+    pub workplace: PathBuf,
+    /// Search method.
+    #[arg(long, value_enum, default_value = "ga")]
+    pub method: MethodArg,
+    /// Random seed of the GA.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Run the GA this many times with seeds seed, seed+1, ... and summarize.
+    #[arg(long, value_name = "N")]
+    pub repeat: Option<usize>,
+    /// Fitness weights `progress,waiting,distance` (default from the file, else 0.5,0.1,0.4).
+    #[arg(long, value_name = "WP,WT,WS")]
+    pub weights: Option<String>,
+    /// Write every evaluated allocation as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Write the Pareto scatter (time, walking, ergonomic load) as SVG.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// GA: distribution population.
+    #[arg(long, default_value_t = 6)]
+    pub dist_pop: usize,
+    /// GA: distribution crossover fraction.
+    #[arg(long, default_value_t = 0.65)]
+    pub dist_xover: f64,
+    /// GA: sequence population.
+    #[arg(long, default_value_t = 8)]
+    pub seq_pop: usize,
+    /// GA: sequence crossover fraction.
+    #[arg(long, default_value_t = 0.4)]
+    pub seq_xover: f64,
+    /// GA: stop when the best improved by less than this ...
+    #[arg(long, default_value_t = 0.005)]
+    pub tol: f64,
+    /// GA: ... over this many generations.
+    #[arg(long, default_value_t = 2)]
+    pub stall: usize,
+    /// GA: at most this many generations per layer.
+    #[arg(long, default_value_t = 50)]
+    pub max_gen: usize,
+    /// GA: elite individuals kept per generation.
+    #[arg(long, default_value_t = 1)]
+    pub elite: usize,
 }
 
 /// Which agent does which tasks (shared by the subcommands).
@@ -57,6 +121,7 @@ pub struct SimulateArgs {
 pub fn run(cmd: HrtaCommand) -> ExitCode {
     let result = match cmd {
         HrtaCommand::Simulate(args) => simulate(&args),
+        HrtaCommand::Optimize(args) => optimize_cmd(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -93,6 +158,124 @@ fn simulate(args: &SimulateArgs) -> Result<(), HrtaError> {
     } else {
         print!("{}", report.to_text());
     }
+    Ok(())
+}
+
+fn ga_params(args: &OptimizeArgs, seed: u64) -> GaParams {
+    GaParams {
+        dist_population: args.dist_pop,
+        dist_crossover: args.dist_xover,
+        seq_population: args.seq_pop,
+        seq_crossover: args.seq_xover,
+        tolerance: args.tol,
+        stall_generations: args.stall,
+        max_generations: args.max_gen,
+        elite: args.elite,
+        seed,
+    }
+}
+
+fn optimize_cmd(args: &OptimizeArgs) -> Result<(), HrtaError> {
+    let wp = hrta::load(&args.workplace)?;
+    let weights = parse_weights(args.weights.as_deref(), &wp)?;
+    if let Some(n) = args.repeat {
+        if args.method != MethodArg::Ga {
+            return Err(HrtaError::Usage(
+                "--repeat runs the GA; use it with --method ga".into(),
+            ));
+        }
+        return repeat(args, &wp, &weights, n);
+    }
+    let method = match args.method {
+        MethodArg::Ga => Method::Ga(ga_params(args, args.seed)),
+        MethodArg::Exhaustive => Method::Exhaustive,
+    };
+    let r = optimize::optimize(&wp, &weights, method, true)?;
+    if let Some(path) = &args.csv {
+        let csv = r
+            .to_csv(&wp)
+            .map_err(|e| HrtaError::Usage(format!("cannot write CSV: {e}")))?;
+        write(path, &csv)?;
+    }
+    if let Some(path) = &args.svg {
+        write(path, &r.pareto_svg(&wp))?;
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&r.to_json(&wp)).unwrap_or_default()
+        );
+    } else {
+        print!("{}", r.to_text(&wp));
+    }
+    Ok(())
+}
+
+/// `--repeat N`: the GA with N seeds, one line each and a summary.
+fn repeat(
+    args: &OptimizeArgs,
+    wp: &Workplace,
+    weights: &Weights,
+    n: usize,
+) -> Result<(), HrtaError> {
+    let mut runs = Vec::new();
+    for k in 0..n as u64 {
+        let seed = args.seed + k;
+        let r = optimize::optimize(wp, weights, Method::Ga(ga_params(args, seed)), false)?;
+        runs.push((seed, r));
+    }
+    let best = runs
+        .iter()
+        .map(|(_, r)| r.best.fitness.value)
+        .fold(0.0, f64::max);
+    let mut calls: Vec<usize> = runs.iter().map(|(_, r)| r.simulations).collect();
+    calls.sort_unstable();
+    let median = calls.get(calls.len() / 2).copied().unwrap_or(0);
+    let hits = runs
+        .iter()
+        .filter(|(_, r)| r.best.fitness.value >= best - 1e-12)
+        .count();
+    if args.json {
+        let v: Vec<serde_json::Value> = runs
+            .iter()
+            .map(|(seed, r)| {
+                let mut j = r.to_json(wp);
+                j["seed"] = serde_json::json!(seed);
+                j.as_object_mut().map(|o| o.remove("pareto"));
+                j
+            })
+            .collect();
+        let out = serde_json::json!({
+            "runs": v, "best_fitness": best, "runs_reaching_best": hits, "median_fitness_calls": median,
+        });
+        println!("{}", serde_json::to_string_pretty(&out).unwrap_or_default());
+        return Ok(());
+    }
+    println!(
+        "{:>6} {:>8} {:>7} {:>6} {:>5}  allocation",
+        "seed", "fitness", "time s", "calls", "gens"
+    );
+    for (seed, r) in &runs {
+        let alloc: Vec<String> = wp
+            .agents
+            .iter()
+            .enumerate()
+            .map(|(a, g)| format!("{}={:?}", g.id, r.best.allocation.numbers(a)))
+            .collect();
+        println!(
+            "{seed:>6} {:>8.4} {:>7.2} {:>6} {:>5}  {}",
+            r.best.fitness.value,
+            r.best.total_time_s,
+            r.simulations,
+            r.history.len(),
+            alloc.join(" ")
+        );
+    }
+    println!(
+        "{n} runs: best fitness {best:.4} reached by {hits}; median fitness calls {median} (min {}, max {})",
+        calls.first().unwrap_or(&0),
+        calls.last().unwrap_or(&0)
+    );
     Ok(())
 }
 

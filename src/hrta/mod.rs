@@ -36,6 +36,7 @@ pub mod load;
 pub mod locate;
 pub mod mtm_uas;
 pub mod nav;
+pub mod optimize;
 pub mod render;
 pub mod report;
 pub mod sim;

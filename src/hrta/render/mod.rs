@@ -84,7 +84,7 @@ fn doing_label(wp: &Workplace, (phase, task, skill): (Phase, usize, usize)) -> S
 }
 
 /// Escape text for XML.
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

@@ -22,9 +22,10 @@ impl Simulator<'_> {
         } else {
             Vec2::zeros()
         };
-        v_des += self.evade_agents(a, st, v_des);
+        let (evade, slow) = self.evade_agents(a, st, v_des);
+        v_des += evade;
         v_des += self.evade_obstacles(a, st);
-        let vmax = spec.speed_m_s;
+        let vmax = spec.speed_m_s * slow;
         let n = v_des.norm();
         if n > vmax {
             v_des *= vmax / n;
@@ -84,15 +85,20 @@ impl Simulator<'_> {
         unit_or_zero(target - pos) * speed + feed
     }
 
-    /// Repulsion from the agents this one yields to, with a sidestep toward its own heading.
-    fn evade_agents(&self, a: usize, st: &SimState, heading: Vec2) -> Vec2 {
+    /// Evasion of the agents this one yields to (the robot for the worker), in the spirit of
+    /// speed and separation monitoring: inside the reaction distance it does not close in
+    /// (the part of its heading toward the other becomes a sidestep around it), it gives way
+    /// at least as fast as the other approaches, and a gentle push keeps its distance.
+    /// Returns the velocity correction and a factor (≤ 1) on the top speed.
+    fn evade_agents(&self, a: usize, st: &SimState, heading: Vec2) -> (Vec2, f64) {
         let wp = self.wp;
         let me = &wp.agents[a];
         if me.reaction_m <= 0.0 {
-            return Vec2::zeros();
+            return (Vec2::zeros(), 1.0);
         }
         let pos = st.agents[a].pos;
         let mut push = Vec2::zeros();
+        let mut slow = 1.0f64;
         for (j, other) in wp.agents.iter().enumerate() {
             if j == a || !yields(me.kind, other.kind) {
                 continue;
@@ -106,14 +112,17 @@ impl Simulator<'_> {
             if away == Vec2::zeros() {
                 away = v2(0.0, 1.0);
             }
-            let k = ((me.reaction_m - clear) / me.reaction_m).min(1.5);
+            let depth = ((me.reaction_m - clear) / me.reaction_m).clamp(0.0, 1.0);
             let mut side = v2(-away.y, away.x);
             if side.dot(&heading) < 0.0 {
                 side = -side;
             }
-            push += (away + side * 0.5) * (me.speed_m_s * k);
+            let toward = (-heading.dot(&away)).max(0.0);
+            let approach = st.agents[j].vel.dot(&away).max(0.0);
+            push += away * (toward + 1.2 * approach + 0.3 * me.speed_m_s * depth) + side * toward;
+            slow = slow.min(1.0 - 0.7 * depth);
         }
-        push
+        (push, slow)
     }
 
     /// Repulsion from obstacles closer than the clearance.
