@@ -1,6 +1,7 @@
 //! Criterion benchmarks of the human-robot simulation: one 60 s cycle of the six-task
 //! workplace with worker and robot (the optimizer's fitness call), the validated worker-alone
-//! workplace, and a path query around the car.
+//! workplace, a path query around the car, the exhaustive search over the six-task
+//! workplace's 5,040 scenarios and GA runs on the six- and twelve-task workplaces.
 
 use cognicell::hrta::examples::example;
 use cognicell::hrta::geom::v2;
@@ -40,5 +41,31 @@ fn plan(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, simulate, plan);
+fn search(c: &mut Criterion) {
+    use cognicell::hrta::optimize::{Method, ga::GaParams, optimize};
+    let wp = example("golf7-6tasks.toml").expect("embedded example loads");
+    let mut g = c.benchmark_group("hrta search");
+    g.sample_size(10);
+    g.bench_function("exhaustive golf7-6tasks (5040 scenarios)", |b| {
+        b.iter(|| black_box(optimize(&wp, &wp.weights, Method::Exhaustive, false).unwrap()))
+    });
+    g.bench_function("GA golf7-6tasks (seed 0)", |b| {
+        let p = GaParams {
+            seed: 0,
+            ..GaParams::default()
+        };
+        b.iter(|| black_box(optimize(&wp, &wp.weights, Method::Ga(p), false).unwrap()))
+    });
+    let wp12 = example("golf7-12tasks.toml").expect("embedded example loads");
+    g.bench_function("GA golf7-12tasks (4 agents, seed 1)", |b| {
+        let p = GaParams {
+            seed: 1,
+            ..GaParams::default()
+        };
+        b.iter(|| black_box(optimize(&wp12, &wp12.weights, Method::Ga(p), false).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, simulate, plan, search);
 criterion_main!(benches);

@@ -156,3 +156,97 @@ fn unwritable_output_is_a_runtime_failure() {
         .code(1)
         .stderr(predicate::str::contains("cannot write"));
 }
+
+fn json_of(args: &[&str]) -> serde_json::Value {
+    let out = cognicell().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn optimize_exhaustive_json_and_files() {
+    let (csv, svg) = (temp("opt.csv"), temp("opt.svg"));
+    let v = json_of(&[
+        "hrta",
+        "optimize",
+        SIX,
+        "--method",
+        "exhaustive",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(v["scenarios"]["scenarios"], 5040);
+    assert_eq!(v["method"], "exhaustive");
+    let worker: Vec<u64> = serde_json::from_value(v["worker"].clone()).unwrap();
+    let robot: Vec<u64> = serde_json::from_value(v["robot"].clone()).unwrap();
+    let mut all: Vec<u64> = worker.iter().chain(&robot).copied().collect();
+    all.sort_unstable();
+    assert_eq!(all, vec![1, 2, 3, 4, 5, 6]);
+    assert!(worker.contains(&3), "the check is the worker's");
+    assert!(v["total_time_s"].as_f64().unwrap() > 0.0);
+    assert!(v["fitness"].as_f64().unwrap() > 0.5);
+    assert_eq!(v["fitness_calls"], v["scenarios"]["simulated"]);
+    let csv = std::fs::read_to_string(csv).unwrap();
+    assert!(csv.starts_with("allocation,fitness,"));
+    assert_eq!(
+        csv.lines().count() as u64 - 1,
+        v["requests"].as_u64().unwrap()
+    );
+    assert!(
+        std::fs::read_to_string(svg)
+            .unwrap()
+            .contains("Pareto front")
+    );
+}
+
+#[test]
+fn optimize_ga_is_seeded() {
+    let args = [
+        "hrta", "optimize", SIX, "--method", "ga", "--seed", "3", "--json",
+    ];
+    let (mut a, mut b) = (json_of(&args), json_of(&args));
+    a["elapsed_s"] = serde_json::Value::Null;
+    b["elapsed_s"] = serde_json::Value::Null;
+    assert_eq!(a, b);
+    assert!(a["fitness_calls"].as_u64().unwrap() > 0);
+    assert!(a["generations"].as_u64().unwrap() >= 3);
+    cognicell()
+        .args(["hrta", "optimize", SIX, "--repeat", "3"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("3 runs: best fitness"));
+}
+
+#[test]
+fn optimize_refuses_bad_settings() {
+    cognicell()
+        .args([
+            "hrta",
+            "optimize",
+            SIX,
+            "--method",
+            "exhaustive",
+            "--repeat",
+            "2",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--repeat runs the GA"));
+    cognicell()
+        .args(["hrta", "optimize", SIX, "--dist-pop", "1"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("at least 2"));
+    cognicell()
+        .args(["hrta", "optimize", SIX, "--weights", "1,2"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--weights"));
+}

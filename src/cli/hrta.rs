@@ -76,6 +76,10 @@ pub struct OptimizeArgs {
     /// GA: elite individuals kept per generation.
     #[arg(long, default_value_t = 1)]
     pub elite: usize,
+    /// GA: sample distributions as paper 2 does (any agent per task; incapable ones score 0)
+    /// instead of only from the agents able to do each task.
+    #[arg(long)]
+    pub any_agent: bool,
 }
 
 /// Which agent does which tasks (shared by the subcommands).
@@ -171,6 +175,7 @@ fn ga_params(args: &OptimizeArgs, seed: u64) -> GaParams {
         stall_generations: args.stall,
         max_generations: args.max_gen,
         elite: args.elite,
+        capable_only: !args.any_agent,
         seed,
     }
 }

@@ -4,6 +4,7 @@
 use super::examples::example;
 use super::geom::v2;
 use super::nav::NavScratch;
+use super::optimize::{Method, ga::GaParams, optimize};
 use super::sim::{SimState, Simulator};
 use super::workplace::Workplace;
 use std::time::Instant;
@@ -75,6 +76,54 @@ pub fn run() -> Vec<(String, f64, String)> {
             "hrta path around the car".into(),
             secs,
             "s per query (visibility graph, A*)".into(),
+        ));
+    }
+    if let Ok(wp) = example("golf7-6tasks.toml") {
+        let mut sims = 0;
+        let secs = median_secs(3, 1, || {
+            if let Ok(r) = optimize(&wp, &wp.weights, Method::Exhaustive, false) {
+                sims = r.simulations;
+            }
+        });
+        out.push((
+            "hrta exhaustive golf7-6tasks (5040 scenarios)".into(),
+            secs,
+            format!(
+                "s per search ({sims} simulated, {} rayon threads)",
+                rayon::current_num_threads()
+            ),
+        ));
+        let mut calls = 0;
+        let secs = median_secs(5, 1, || {
+            let p = GaParams {
+                seed: 0,
+                ..GaParams::default()
+            };
+            if let Ok(r) = optimize(&wp, &wp.weights, Method::Ga(p), false) {
+                calls = r.simulations;
+            }
+        });
+        out.push((
+            "hrta GA golf7-6tasks (paper 2's settings, seed 0)".into(),
+            secs,
+            format!("s per run ({calls} fitness calls)"),
+        ));
+    }
+    if let Ok(wp) = example("golf7-12tasks.toml") {
+        let mut calls = 0;
+        let secs = median_secs(3, 1, || {
+            let p = GaParams {
+                seed: 1,
+                ..GaParams::default()
+            };
+            if let Ok(r) = optimize(&wp, &wp.weights, Method::Ga(p), false) {
+                calls = r.simulations;
+            }
+        });
+        out.push((
+            "hrta GA golf7-12tasks (4 agents, seed 1)".into(),
+            secs,
+            format!("s per run ({calls} fitness calls)"),
         ));
     }
     out

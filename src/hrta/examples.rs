@@ -7,7 +7,7 @@ use super::workplace::Workplace;
 use std::path::Path;
 
 /// `(file name, text)` of every embedded example file.
-pub const FILES: [(&str, &str); 3] = [
+pub const FILES: [(&str, &str); 4] = [
     (
         "golf7.toml",
         include_str!("../../examples/workplaces/golf7.toml"),
@@ -19,6 +19,10 @@ pub const FILES: [(&str, &str); 3] = [
     (
         "golf7-cell.toml",
         include_str!("../../examples/workplaces/golf7-cell.toml"),
+    ),
+    (
+        "golf7-12tasks.toml",
+        include_str!("../../examples/workplaces/golf7-12tasks.toml"),
     ),
 ];
 

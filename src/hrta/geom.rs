@@ -50,6 +50,8 @@ pub struct ConvexPolygon {
     pts: Vec<Vec2>,
     normals: Vec<Vec2>,
     offsets: Vec<f64>,
+    lo: Vec2,
+    hi: Vec2,
 }
 
 impl ConvexPolygon {
@@ -120,10 +122,17 @@ impl ConvexPolygon {
             normals.push(nrm);
             offsets.push(nrm.dot(&a));
         }
+        let (mut lo, mut hi) = (pts[0], pts[0]);
+        for p in &pts[1..] {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
         Self {
             pts,
             normals,
             offsets,
+            lo,
+            hi,
         }
     }
 
@@ -155,13 +164,15 @@ impl ConvexPolygon {
 
     /// Axis-aligned bounds `(min, max)`.
     pub fn bounds(&self) -> (Vec2, Vec2) {
-        let mut lo = self.pts[0];
-        let mut hi = self.pts[0];
-        for p in &self.pts[1..] {
-            lo = lo.inf(p);
-            hi = hi.sup(p);
-        }
-        (lo, hi)
+        (self.lo, self.hi)
+    }
+
+    /// True when `p - shift` may lie within `d` of the polygon (a cheap bounding-box test:
+    /// false means it certainly does not).
+    #[inline]
+    pub fn maybe_within(&self, p: Vec2, shift: Vec2, d: f64) -> bool {
+        let q = p - shift;
+        q.x >= self.lo.x - d && q.x <= self.hi.x + d && q.y >= self.lo.y - d && q.y <= self.hi.y + d
     }
 
     /// The centroid of the corners (a point inside the polygon).

@@ -87,6 +87,7 @@ impl Report {
             EndReason::Finished => "finished",
             EndReason::Deadlock => "deadlock (every unfinished agent waits for another)",
             EndReason::TimeLimit => "time limit reached before all tasks were done",
+            EndReason::Stranded => "stopped: a destination left the workplace with its car",
         }
     }
 

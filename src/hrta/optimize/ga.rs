@@ -8,6 +8,11 @@
 //! tournament selection, scattered (uniform) crossover, and mutation that changes at least one
 //! gene (a distribution gene moves the task to another agent; a sequence gene is reset at
 //! random or stepped by up to ±3 orders).
+//!
+//! With `capable_only` (the default) distribution genes are drawn only from the agents able
+//! to do the task, so no individual is wasted on a distribution that scores 0; scattered
+//! crossover of such parents stays capable. Switch it off to sample as paper 2 does (any
+//! agent, incapable distributions score 0).
 
 use super::evaluate::{Evaluation, Evaluator};
 use super::problem::{Distribution, Problem};
@@ -36,6 +41,8 @@ pub struct GaParams {
     pub max_generations: usize,
     /// Individuals copied unchanged into the next generation.
     pub elite: usize,
+    /// Draw distribution genes only from the agents able to do each task.
+    pub capable_only: bool,
     /// Random seed.
     pub seed: u64,
 }
@@ -51,6 +58,7 @@ impl Default for GaParams {
             stall_generations: 2,
             max_generations: 50,
             elite: 1,
+            capable_only: true,
             seed: 0,
         }
     }
@@ -126,8 +134,31 @@ pub fn run(
         memo.insert(d.clone(), f);
         Ok(f)
     };
+    // Per task, the agents a gene may name.
+    let choices: Vec<Vec<u8>> = (0..n)
+        .map(|t| {
+            (0..k as u8)
+                .filter(|&a| {
+                    !p.capable_only || problem.wp.can_do(problem.wp.agents[a as usize].kind, t)
+                })
+                .collect()
+        })
+        .collect();
+    if let Some(t) = choices.iter().position(Vec::is_empty) {
+        return Err(HrtaError::Allocation {
+            reason: format!(
+                "no agent can do task {} ({})",
+                t + 1,
+                problem.wp.tasks[t].name
+            ),
+        });
+    }
     let mut pop: Vec<Distribution> = (0..p.dist_population)
-        .map(|_| (0..n).map(|_| rng.random_range(0..k) as u8).collect())
+        .map(|_| {
+            (0..n)
+                .map(|t| choices[t][rng.random_range(0..choices[t].len())])
+                .collect()
+        })
         .collect();
     let mut fit = Vec::with_capacity(pop.len());
     for d in &pop {
@@ -136,7 +167,7 @@ pub fn run(
     let mut history = vec![max(&fit)];
     while !stalled(&history, p) {
         let next = breed(&pop, &fit, p.dist_crossover, p.elite, &mut rng, |d, rng| {
-            mutate_distribution(d, k, rng)
+            mutate_distribution(d, &choices, rng)
         });
         fit.clear();
         for d in &next {
@@ -252,27 +283,29 @@ fn breed<G: Clone>(
     next
 }
 
-fn mutate_distribution(d: &mut Distribution, agents: usize, rng: &mut ChaCha8Rng) {
-    if agents < 2 || d.is_empty() {
+fn mutate_distribution(d: &mut Distribution, choices: &[Vec<u8>], rng: &mut ChaCha8Rng) {
+    let movable: Vec<usize> = (0..d.len()).filter(|&t| choices[t].len() > 1).collect();
+    if movable.is_empty() {
         return;
     }
     let rate = 1.0 / d.len() as f64;
     let mut changed = false;
-    for g in d.iter_mut() {
+    for &t in &movable {
         if rng.random_bool(rate) {
-            *g = other_agent(*g, agents, rng);
+            d[t] = other_agent(d[t], &choices[t], rng);
             changed = true;
         }
     }
     if !changed {
-        let i = rng.random_range(0..d.len());
-        d[i] = other_agent(d[i], agents, rng);
+        let t = movable[rng.random_range(0..movable.len())];
+        d[t] = other_agent(d[t], &choices[t], rng);
     }
 }
 
-fn other_agent(a: u8, agents: usize, rng: &mut ChaCha8Rng) -> u8 {
-    let b = rng.random_range(0..agents - 1) as u8;
-    if b >= a { b + 1 } else { b }
+/// Another agent than `a` from `choices` (which holds at least two).
+fn other_agent(a: u8, choices: &[u8], rng: &mut ChaCha8Rng) -> u8 {
+    let others: Vec<u8> = choices.iter().copied().filter(|&c| c != a).collect();
+    others[rng.random_range(0..others.len())]
 }
 
 fn mutate_sequence(g: &mut [u64], sizes: &[u64], rng: &mut ChaCha8Rng) {

@@ -161,8 +161,8 @@ impl OptimizeResult {
         if let Some(p) = &problem {
             let _ = writeln!(
                 s,
-                "distribution (1 = worker): {}",
-                p.binary(&p.distribution_of(&b.allocation))
+                "{}",
+                p.distribution_text(&p.distribution_of(&b.allocation))
             );
         }
         let _ = writeln!(

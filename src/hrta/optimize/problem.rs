@@ -92,16 +92,29 @@ impl<'w> Problem<'w> {
         d
     }
 
-    /// Paper 2's display of a distribution for one worker and one robot: 1 = worker.
-    pub fn binary(&self, d: &Distribution) -> String {
-        let digits: Vec<String> = d
+    /// A distribution for display: paper 2's binary vector (1 = worker) when there is one
+    /// worker and one robot, else the agent id per task.
+    pub fn distribution_text(&self, d: &Distribution) -> String {
+        use crate::hrta::workplace::AgentKind;
+        let agents = &self.wp.agents;
+        let classic = agents.len() == 2 && agents[0].kind != agents[1].kind;
+        let cells: Vec<&str> = d
             .iter()
-            .map(|&a| match self.wp.agents[a as usize].kind {
-                crate::hrta::workplace::AgentKind::Worker => "1".to_string(),
-                crate::hrta::workplace::AgentKind::Robot => "0".to_string(),
+            .map(|&a| {
+                let g = &agents[a as usize];
+                match (classic, g.kind) {
+                    (true, AgentKind::Worker) => "1",
+                    (true, AgentKind::Robot) => "0",
+                    (false, _) => g.id.as_str(),
+                }
             })
             .collect();
-        format!("[{}]", digits.join(" "))
+        let label = if classic {
+            "distribution (1 = worker)"
+        } else {
+            "agent per task"
+        };
+        format!("{label}: [{}]", cells.join(" "))
     }
 }
 

@@ -80,6 +80,7 @@ fn doing_label(wp: &Workplace, (phase, task, skill): (Phase, usize, usize)) -> S
         Phase::Execute => format!("task {}: {}", task + 1, skill_name()),
         Phase::Returning => "back to initial position".into(),
         Phase::Done => "done".into(),
+        Phase::Stranded => format!("task {}: stopped, its destination left the area", task + 1),
     }
 }
 

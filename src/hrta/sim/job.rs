@@ -75,6 +75,9 @@ impl Simulator<'_> {
                 },
                 Phase::Approach => {
                     if !self.arrived(a, st) {
+                        if self.goal_left_area(a, st) {
+                            st.agents[a].phase = Phase::Stranded;
+                        }
                         return;
                     }
                     let ag = &mut st.agents[a];
@@ -105,9 +108,23 @@ impl Simulator<'_> {
                     }
                     return;
                 }
-                Phase::Done => return,
+                Phase::Done | Phase::Stranded => return,
             }
         }
+    }
+
+    /// True when the goal is outside the area and moving further out with a car.
+    fn goal_left_area(&self, a: usize, st: &SimState) -> bool {
+        let wp = self.wp;
+        let goal = st.agents[a].goal;
+        let p = st.world(wp, goal);
+        let (lo, hi) = wp.area;
+        let outside = p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y;
+        outside
+            && st
+                .frame_velocity(wp, goal.frame)
+                .dot(&(p - (lo + hi) / 2.0))
+                > 0.0
     }
 
     fn arrived(&self, a: usize, st: &SimState) -> bool {
@@ -217,6 +234,33 @@ impl Simulator<'_> {
                 goal: st.world(self.wp, g.goal),
             });
         }
+    }
+
+    /// Re-plan while walking: keep the current path if it is still free (cars move), unless
+    /// the straight line has become free; plan anew only when the path is blocked.
+    pub(super) fn refresh_path(&self, a: usize, st: &mut SimState) {
+        let wp = self.wp;
+        let g = &st.agents[a];
+        let nav = &self.navs[a];
+        let goal = st.world(wp, g.goal);
+        let mut from = g.pos;
+        let mut free = true;
+        let ignore = nav.containing(from, &st.shifts) | nav.containing(goal, &st.shifts);
+        for w in &g.path[g.path_i..] {
+            let p = st.world(wp, *w);
+            free &= !nav.blocked(from, p, &st.shifts, ignore);
+            from = p;
+        }
+        free &= !nav.blocked(from, goal, &st.shifts, ignore);
+        if free && g.path_i < g.path.len() && nav.blocked(g.pos, goal, &st.shifts, ignore) {
+            st.agents[a].planned_at = st.t;
+            return;
+        }
+        if free && g.path_i >= g.path.len() {
+            st.agents[a].planned_at = st.t;
+            return;
+        }
+        self.replan(a, st);
     }
 
     /// Plan (again) from where agent `a` is to its goal.

@@ -31,6 +31,9 @@ pub enum EndReason {
     Deadlock,
     /// The simulated time reached `max_time_s`.
     TimeLimit,
+    /// An agent's destination left the workplace area with the car (the rest finished or
+    /// wait): the allocation cannot be completed.
+    Stranded,
 }
 
 /// The figures of one agent after a run.
@@ -190,7 +193,11 @@ impl<'w> Simulator<'w> {
                     self.job(a, alloc, st, rec);
                 }
                 if all_waiting(st) {
-                    end = EndReason::Deadlock;
+                    end = if st.agents.iter().any(|g| g.phase == Phase::Stranded) {
+                        EndReason::Stranded
+                    } else {
+                        EndReason::Deadlock
+                    };
                     break;
                 }
             }
@@ -253,12 +260,13 @@ pub fn fixed_obstacles(wp: &Workplace) -> Vec<ConvexPolygon> {
     v
 }
 
-/// True when every unfinished agent waits for another: nothing can change any more.
+/// True when every unfinished agent waits for another or is stranded: nothing can change
+/// any more.
 fn all_waiting(st: &SimState) -> bool {
     st.agents.iter().all(|g| {
         matches!(
             g.phase,
-            Phase::Done | Phase::WaitPrecedence | Phase::WaitResource
+            Phase::Done | Phase::WaitPrecedence | Phase::WaitResource | Phase::Stranded
         )
     })
 }

@@ -15,7 +15,7 @@ impl Simulator<'_> {
         let phase = st.agents[a].phase;
         let moving = matches!(phase, Phase::Approach | Phase::Returning);
         if moving && st.t - st.agents[a].planned_at >= wp.settings.replan_s - 1e-9 {
-            self.replan(a, st);
+            self.refresh_path(a, st);
         }
         let mut v_des = if moving || phase == Phase::Execute {
             self.seek(a, st)
@@ -136,6 +136,9 @@ impl Simulator<'_> {
         let pos = st.agents[a].pos;
         let mut push = Vec2::zeros();
         self.for_each_obstacle(st, |shape, shift| {
+            if !shape.maybe_within(pos, shift, me.radius_m + m) {
+                return;
+            }
             let (d, q) = shape.signed_distance(pos, shift);
             let clear = d - me.radius_m;
             if clear < m {
@@ -167,6 +170,9 @@ impl Simulator<'_> {
         let (lo, hi) = wp.area;
         p = v2(p.x.clamp(lo.x, hi.x), p.y.clamp(lo.y, hi.y));
         self.for_each_obstacle(st, |shape, shift| {
+            if !shape.maybe_within(p, shift, r) {
+                return;
+            }
             let (d, q) = shape.signed_distance(p, shift);
             if d < r {
                 let out = if d > 1e-12 {
@@ -205,7 +211,8 @@ impl Simulator<'_> {
         let in_obstacle = {
             let mut hit = false;
             self.for_each_obstacle(st, |shape, shift| {
-                hit |= shape.signed_distance(p, shift).0 < r - 1e-6;
+                hit |=
+                    shape.maybe_within(p, shift, r) && shape.signed_distance(p, shift).0 < r - 1e-6;
             });
             hit
         };

@@ -24,6 +24,8 @@ pub enum Phase {
     Returning,
     /// Back at the initial position.
     Done,
+    /// Its destination left the workplace area with the car: it can never get there.
+    Stranded,
 }
 
 /// Where a tool or container is.
