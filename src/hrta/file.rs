@@ -1,6 +1,6 @@
 //! The workplace file format as it is written (serde structs mirroring the TOML), before
 //! validation. See `examples/workplaces/README.md` and the commented `golf7.toml` for the
-//! format; [`super::load`] turns this into a checked [`super::Workplace`].
+//! format; [`super::load()`] turns this into a checked [`super::Workplace`].
 
 use super::destination::{Category, ObjectKind};
 use serde::Deserialize;

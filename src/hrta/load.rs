@@ -499,7 +499,15 @@ impl<'a> Builder<'a> {
                 movable: false,
             });
         }
-        // Who holds what.
+        self.containment()?;
+        self.place_all()?;
+        self.every_object_somewhere()
+    }
+
+    /// Who holds what: homes, parents, and no container inside itself.
+    fn containment(&mut self) -> R<()> {
+        let root = FieldPath::root();
+        let doc = self.doc;
         for (i, c) in doc.containers.iter().enumerate() {
             let here = root.key("containers").index(i).key("holds");
             for (j, held) in c.holds.iter().enumerate() {
@@ -544,7 +552,11 @@ impl<'a> Builder<'a> {
                 k = par;
             }
         }
-        // Parents before children: order by nesting depth.
+        Ok(())
+    }
+
+    /// Resolve every container's geometry, parents before children.
+    fn place_all(&mut self) -> R<()> {
         let depth = |mut k: usize, cs: &[Container]| {
             let mut d = 0;
             while let Some(par) = cs[k].parent {
@@ -558,13 +570,19 @@ impl<'a> Builder<'a> {
         for i in order {
             self.place_container(i)?;
         }
-        for (o, obj) in self.objects.iter().enumerate() {
+        Ok(())
+    }
+
+    /// Every tool and part starts in some container.
+    fn every_object_somewhere(&self) -> R<()> {
+        let root = FieldPath::root();
+        let doc = self.doc;
+        for obj in &self.objects {
             if obj.kind != ObjectKind::Container && obj.home.is_none() {
                 let (key, idx) = match obj.kind {
                     ObjectKind::Tool => ("tools", doc.tools.iter().position(|t| t.id == obj.id)),
                     _ => ("parts", doc.parts.iter().position(|t| t.id == obj.id)),
                 };
-                let _ = o;
                 return Err(self.ctx.err(
                     &root.key(key).index(idx.unwrap_or(0)).key("id"),
                     format!(

@@ -1,16 +1,20 @@
 //! Human-robot task allocation: work descriptions, layouts, the 2-D simulation, fitness and the genetic algorithm.
 //!
 //! # Brief overview
-//! A work-design engineer describes a workplace in one TOML file (see
-//! `examples/workplaces/golf7.toml`, commented): the work description (tasks as fixed
-//! sequences of MTM-UAS skills, mounting locations, who may do what, precedence) and the
-//! layout (line, cars, containers with tools and parts, agents).
-//! - [`load`] reads and checks it into a [`Workplace`] (errors name file, line, field);
+//! A work-design engineer describes a workplace in TOML (see
+//! `examples/workplaces/README.md` and the commented `golf7.toml`): the work description
+//! (tasks as fixed sequences of MTM-UAS skills, mounting locations, who may do what,
+//! precedence) and the layout (line, cars, containers with tools and parts, agents).
+//! - [`load()`] reads and checks it into a [`Workplace`] (errors name file, line, field);
 //! - an [`Allocation`] says which agent does which tasks in which order, checked by
-//!   [`Allocation::check`];
-//! - [`Simulator`] runs one cycle (paper 2's simulation loop) and returns an [`Outcome`];
-//!   [`fitness()`] scores it; [`report::Report`] adds the timeline of Tables 4 and 5;
-//! - [`render`] draws the layout and paths (SVG) and the animated cycle (HTML).
+//!   [`Allocation::check`] (capability, precedence, deadlocks);
+//! - [`Simulator`] runs one cycle (paper 2's loop) into an [`Outcome`]; [`fitness()`]
+//!   scores it (SPEC §5); [`report::Report`] adds the timeline of paper 2's Tables 4 and 5
+//!   as text, CSV and JSON;
+//! - [`render`] draws the layout and paths (SVG, paper 2's Fig. 3) and animates the cycle
+//!   (self-contained HTML);
+//! - [`optimize`] searches allocations: the two-layer GA and the exhaustive search, with a
+//!   cached, counted fitness function and a Pareto view.
 //!
 //! ```
 //! use cognicell::hrta;
@@ -21,8 +25,26 @@
 //! let mut state = hrta::SimState::new(&wp);
 //! let out = sim.run(&alloc, &mut state);
 //! assert_eq!(out.end, hrta::EndReason::Finished);
-//! assert!((out.total_time_s - 57.85).abs() < 1.0);
+//! assert!((out.total_time_s - 57.85).abs() < 1.0); // paper 2's measured cycle
 //! ```
+//!
+//! # Code map
+//! - `file.rs` (the TOML as written), `load.rs` (checks → `Workplace`), `locate.rs` (field
+//!   path → line and column), `workplace.rs` (the checked, index-based model),
+//!   `mtm_uas.rs` (the only place MTM values are read: [`mtm_uas::standard_time_s`]).
+//! - `destination.rs`: Table 2. `geom.rs`, `nav.rs`: convex polygons, the visibility graph.
+//! - `sim/`: `state` (what a run changes), `job` (job execution logic), `motion` (control,
+//!   evasion, constraints), `record` (timeline and samples), `mod` (the loop).
+//! - `fitness.rs`, `report.rs`, `render/`, `optimize/`, `examples.rs`, `bench.rs`.
+//!
+//! Architecture invariants:
+//! - The simulation never looks a name up: `load` resolves every id to an index.
+//! - A run allocates nothing in its step loop once its [`SimState`] exists: paths,
+//!   navigation scratch and object locations live in reusable buffers; recording goes
+//!   through a `Recorder` whose no-op version compiles away.
+//! - Workers never evade robots; bodies never overlap (checked by a property test).
+//! - Everything random in `optimize` takes a seed; the simulation itself has no randomness.
+//! - `hrta` knows nothing of the Soar kernel, the assembly cell or the planner.
 
 pub mod allocation;
 pub mod bench;

@@ -1,6 +1,6 @@
 //! The checked workplace: work description (tasks, skills, precedence) and layout (line, cars,
 //! containers, mounting locations, agents), index-based so the simulation never looks a name
-//! up. Built only by [`super::load`], which enforces the invariants listed on each type.
+//! up. Built only by [`super::load()`], which enforces the invariants listed on each type.
 
 use super::allocation::Allocation;
 use super::destination::{Category, Destination, ObjectKind};

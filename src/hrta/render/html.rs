@@ -16,42 +16,7 @@ pub fn html(wp: &Workplace, report: &Report) -> String {
     let mut static_svg = String::new();
     layout(&mut static_svg, wp, &v, end_time(report));
     let data = data(wp, report, &v);
-    let mut dynamic = String::new();
-    for (k, car) in wp.cars.iter().enumerate() {
-        let p = car.outline.translated(car.origin);
-        let _ = writeln!(
-            dynamic,
-            r##"<polygon id="car{k}" points="{}" fill="#22222255" stroke="#000" stroke-width="2"/>"##,
-            v.points(p.points())
-        );
-    }
-    for (i, &c) in report.trace.movable.iter().enumerate() {
-        let half = wp.containers[c].half.unwrap_or_default();
-        let r = ConvexPolygon::rect(
-            Default::default(),
-            half.sup(&nalgebra::Vector2::new(0.05, 0.05)),
-        );
-        let _ = writeln!(
-            dynamic,
-            r##"<g id="cont{i}"><polygon points="{}" fill="#e0c070" stroke="#806020" transform="translate(0,0)"/></g>"##,
-            r.points()
-                .iter()
-                .map(|p| format!("{:.1},{:.1}", p.x * SCALE, -p.y * SCALE))
-                .collect::<Vec<_>>()
-                .join(" ")
-        );
-    }
-    for (a, agent) in wp.agents.iter().enumerate() {
-        let col = colour(agent.kind, a);
-        let _ = writeln!(
-            dynamic,
-            r#"<polyline id="trail{a}" points="" fill="none" stroke="{col}" stroke-width="2" stroke-opacity="0.6"/><g id="agent{a}"><circle r="{:.1}" fill="{col}" fill-opacity="0.75"/><circle r="{:.1}" fill="none" stroke="{col}" stroke-dasharray="4 3"/><text y="-{:.1}" text-anchor="middle" fill="{col}">{}</text></g>"#,
-            agent.radius_m * SCALE,
-            (agent.radius_m + agent.reaction_m) * SCALE,
-            agent.radius_m * SCALE + 4.0,
-            esc(&agent.id)
-        );
-    }
+    let dynamic = dynamic_elements(wp, report, &v);
     let mut s = String::new();
     let _ = write!(
         s,
@@ -119,6 +84,47 @@ show(0);
         data = data,
     );
     s
+}
+
+/// The elements the animation moves: cars, carried containers, agents with trails.
+fn dynamic_elements(wp: &Workplace, report: &Report, v: &View) -> String {
+    let mut dynamic = String::new();
+    for (k, car) in wp.cars.iter().enumerate() {
+        let p = car.outline.translated(car.origin);
+        let _ = writeln!(
+            dynamic,
+            r##"<polygon id="car{k}" points="{}" fill="#22222255" stroke="#000" stroke-width="2"/>"##,
+            v.points(p.points())
+        );
+    }
+    for (i, &c) in report.trace.movable.iter().enumerate() {
+        let half = wp.containers[c].half.unwrap_or_default();
+        let r = ConvexPolygon::rect(
+            Default::default(),
+            half.sup(&nalgebra::Vector2::new(0.05, 0.05)),
+        );
+        let _ = writeln!(
+            dynamic,
+            r##"<g id="cont{i}"><polygon points="{}" fill="#e0c070" stroke="#806020" transform="translate(0,0)"/></g>"##,
+            r.points()
+                .iter()
+                .map(|p| format!("{:.1},{:.1}", p.x * SCALE, -p.y * SCALE))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+    }
+    for (a, agent) in wp.agents.iter().enumerate() {
+        let col = colour(agent.kind, a);
+        let _ = writeln!(
+            dynamic,
+            r#"<polyline id="trail{a}" points="" fill="none" stroke="{col}" stroke-width="2" stroke-opacity="0.6"/><g id="agent{a}"><circle r="{:.1}" fill="{col}" fill-opacity="0.75"/><circle r="{:.1}" fill="none" stroke="{col}" stroke-dasharray="4 3"/><text y="-{:.1}" text-anchor="middle" fill="{col}">{}</text></g>"#,
+            agent.radius_m * SCALE,
+            (agent.radius_m + agent.reaction_m) * SCALE,
+            agent.radius_m * SCALE + 4.0,
+            esc(&agent.id)
+        );
+    }
+    dynamic
 }
 
 /// The animation data as a JSON literal (picture coordinates).
