@@ -163,7 +163,8 @@ impl<'w> Simulator<'w> {
         let mut steps = 0;
         for step in 1..=max_steps {
             steps = step;
-            st.set_time(wp, step as f64 * dt);
+            // Rounded so that reported times read 43.9, not 43.900000000000006.
+            st.set_time(wp, (step as f64 * dt * 1e9).round() / 1e9);
             for i in 0..st.order.len() {
                 let a = st.order[i];
                 self.motion(a, st, dt);
