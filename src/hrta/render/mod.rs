@@ -80,11 +80,12 @@ fn doing_label(wp: &Workplace, (phase, task, skill): (Phase, usize, usize)) -> S
         Phase::Execute => format!("task {}: {}", task + 1, skill_name()),
         Phase::Returning => "back to initial position".into(),
         Phase::Done => "done".into(),
+        Phase::Stranded => format!("task {}: stopped, its destination left the area", task + 1),
     }
 }
 
 /// Escape text for XML.
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
