@@ -56,6 +56,7 @@ pub fn run(args: &RunArgs) -> ExitCode {
         MatcherKind::Naive => Box::new(NaiveMatcher::new()),
     };
     let mut agent = Agent::with_matcher(matcher, args.seed);
+    agent.tracer.watch = 1;
     let color = std::io::stderr().is_terminal();
     let options = load::LoadOptions {
         lenient: args.lenient,

@@ -125,6 +125,9 @@ pub(super) struct Inst {
     pub(super) prod: usize,
     pub(super) rule: RuleId,
     pub(super) token: Box<[WmeId]>,
+    /// The token's timetags: unlike WME indices they are never reused, so they name
+    /// the instantiation for as long as it lives.
+    pub(super) key: Box<[u64]>,
     pub(super) level: u32,
     pub(super) prefs: Vec<PrefId>,
     pub(super) o: bool,
@@ -137,6 +140,7 @@ type MadePref = (Symbol, Symbol, Symbol, Option<Symbol>);
 pub(super) struct Pending {
     pub(super) rule: RuleId,
     pub(super) token: Box<[WmeId]>,
+    pub(super) key: Box<[u64]>,
     pub(super) level: u32,
     pub(super) o: bool,
 }
@@ -156,6 +160,9 @@ pub(super) struct Goal {
     pub(super) items: Vec<(Symbol, WmeId)>,
     /// `^item-count` and `^non-numeric*` WMEs.
     pub(super) counts: Vec<WmeId>,
+    /// The goal dependency set: timetags of superstate WMEs that the state's o-supported
+    /// WMEs depend on. Removing one removes the state (Soar 9.6's GDS).
+    pub(super) gds: std::collections::HashSet<u64>,
 }
 
 /// Well-known symbols.
@@ -183,7 +190,7 @@ pub struct Agent {
     pub(super) by_rule: HashMap<RuleId, usize>,
     pub(super) by_name: HashMap<String, usize>,
     pub(super) insts: HashMap<u64, Inst>,
-    pub(super) inst_by_token: HashMap<(RuleId, Box<[WmeId]>), u64>,
+    pub(super) inst_by_token: HashMap<(RuleId, Box<[u64]>), u64>,
     pub(super) next_inst: u64,
     pub(super) pending: Vec<Pending>,
     pub(super) retractions: Vec<(u64, u32)>,
@@ -488,32 +495,79 @@ impl Agent {
 
     /// Apply buffered WME changes to the matcher (Soar's `do_buffered_wm_changes`).
     pub(super) fn flush_wm(&mut self) {
-        let adds = std::mem::take(&mut self.add_buffer);
-        for w in adds.into_iter().rev() {
-            let ctx = Ctx::new(&self.wm, &self.syms);
-            self.matcher.add_wme(w, &ctx);
-            self.take_matches();
-        }
-        let removes = std::mem::take(&mut self.remove_buffer);
-        for w in removes.into_iter().rev() {
-            if self.wm.get(w).is_none() {
-                continue;
+        while !self.add_buffer.is_empty() || !self.remove_buffer.is_empty() {
+            let adds = std::mem::take(&mut self.add_buffer);
+            for w in adds.into_iter().rev() {
+                let ctx = Ctx::new(&self.wm, &self.syms);
+                self.matcher.add_wme(w, &ctx);
+                self.take_matches();
             }
-            if self.tracer.wants(4) {
-                let e = Event::Wme {
-                    add: false,
-                    timetag: self.wm.wme(w).timetag,
-                    text: self.wme_text(w),
-                };
-                self.tracer.emit(&e);
+            let removes = std::mem::take(&mut self.remove_buffer);
+            let mut invalid: Option<usize> = None;
+            for w in removes.into_iter().rev() {
+                let Some(wme) = self.wm.get(w) else { continue };
+                let tt = wme.timetag;
+                if let Some(g) = (1..self.goals.len()).find(|g| self.goals[*g].gds.contains(&tt)) {
+                    invalid = Some(invalid.map_or(g, |x| x.min(g)));
+                }
+                if self.tracer.wants(4) {
+                    let e = Event::Wme { add: false, timetag: tt, text: self.wme_text(w) };
+                    self.tracer.emit(&e);
+                }
+                let ctx = Ctx::new(&self.wm, &self.syms);
+                self.matcher.remove_wme(w, &ctx);
+                // Retracted tokens still name the WME: read their timetags first.
+                self.take_matches();
+                self.wm.remove(w);
+                self.stats.wme_removals += 1;
             }
-            let ctx = Ctx::new(&self.wm, &self.syms);
-            self.matcher.remove_wme(w, &ctx);
-            self.wm.remove(w);
-            self.stats.wme_removals += 1;
-            self.take_matches();
+            // A WME of a goal dependency set went away: that state and all below it go.
+            if let Some(g) = invalid
+                && g < self.goals.len()
+            {
+                self.remove_goals_from(g);
+            }
         }
         self.stats.max_wm_size = self.stats.max_wm_size.max(self.wm.len());
+    }
+
+    /// Add to the GDS of the state at `level` the superstate WMEs that instantiation `key`
+    /// tested, following local i-supported WMEs back to what they were made from
+    /// (Soar's `elaborate_gds`).
+    pub(super) fn elaborate_gds(&mut self, key: u64, level: u32) {
+        let g = level as usize - 1;
+        if g == 0 || g >= self.goals.len() {
+            return;
+        }
+        let mut stack = vec![key];
+        let mut seen = std::collections::HashSet::new();
+        while let Some(k) = stack.pop() {
+            if !seen.insert(k) {
+                continue;
+            }
+            let Some(inst) = self.insts.get(&k) else { continue };
+            for w in inst.token.iter() {
+                let Some(wme) = self.wm.get(*w) else { continue };
+                let l = self.level_of(wme.id);
+                if l != 0 && l < level {
+                    self.goals[g].gds.insert(wme.timetag);
+                } else if l == level
+                    && let Some(&s) = self.slot_index.get(&(wme.id, wme.attr))
+                {
+                    for list in &self.slots[s].lists {
+                        for p in list {
+                            let p = self.pref(*p);
+                            if p.value == wme.value
+                                && !p.o_supported
+                                && let Some(i) = p.inst
+                            {
+                                stack.push(i.0);
+                            }
+                        }
+                    }
+                }
+            }
+        }
     }
 
     /// Text of a WME, `(S1 ^name hanoi)`.
@@ -580,21 +634,24 @@ impl Agent {
                     };
                     let level = self.match_level(&token.wmes);
                     let o = self.classify(prod, rule, &token);
+                    let key = self.timetags(&token.wmes);
                     self.pending.push(Pending {
                         rule,
                         token: token.wmes,
+                        key,
                         level,
                         o,
                     });
                 }
                 MatchChange::Retract { rule, token } => {
+                    let key = self.timetags(&token.wmes);
                     if let Some(pos) = self
                         .pending
                         .iter()
-                        .rposition(|p| p.rule == rule && p.token == token.wmes)
+                        .rposition(|p| p.rule == rule && p.key == key)
                     {
                         self.pending.remove(pos);
-                    } else if let Some(&k) = self.inst_by_token.get(&(rule, token.wmes.clone())) {
+                    } else if let Some(&k) = self.inst_by_token.get(&(rule, key)) {
                         let level = self.insts[&k].level;
                         self.retractions.push((k, level));
                     }
@@ -602,6 +659,11 @@ impl Agent {
             }
         }
         self.changes = changes;
+    }
+
+    /// The timetags of a token's WMEs (all live while the token is reported).
+    fn timetags(&self, wmes: &[WmeId]) -> Box<[u64]> {
+        wmes.iter().map(|w| self.wm.wme(*w).timetag).collect()
     }
 
     /// The position of a rule's production in load order.
@@ -782,6 +844,10 @@ impl Agent {
                             if ty.is_binary() && rf.is_none() {
                                 continue;
                             }
+                            // A preference on a superstate's structure is a result: it
+                            // belongs to the superstate's level and outlives the substate.
+                            let id_level = self.level_of(idv);
+                            let level = if id_level != 0 && id_level < p.level { id_level } else { p.level };
                             let pid = self.alloc_pref(Pref {
                                 ty,
                                 id: idv,
@@ -790,7 +856,7 @@ impl Agent {
                                 referent: rf,
                                 o_supported: p.o,
                                 inst: Some(InstId(key)),
-                                level: p.level,
+                                level,
                                 production: prod_idx,
                                 in_tm: false,
                             });
@@ -826,13 +892,14 @@ impl Agent {
         let mut prod = prod;
         prod.firings += 1;
         self.prods[prod_idx] = Some(prod);
-        self.inst_by_token.insert((p.rule, p.token.clone()), key);
+        self.inst_by_token.insert((p.rule, p.key.clone()), key);
         self.insts.insert(
             key,
             Inst {
                 prod: prod_idx,
                 rule: p.rule,
                 token: p.token,
+                key: p.key,
                 level: p.level,
                 prefs: made,
                 o: p.o,
@@ -877,7 +944,7 @@ impl Agent {
         let Some(inst) = self.insts.remove(&key) else {
             return;
         };
-        self.inst_by_token.remove(&(inst.rule, inst.token.clone()));
+        self.inst_by_token.remove(&(inst.rule, inst.key.clone()));
         if self.tracer.wants(3)
             && let Some(p) = self.prods[inst.prod].as_ref()
         {
@@ -1080,6 +1147,17 @@ impl Agent {
                 if !self.slots[s].wmes.iter().any(|(x, _)| *x == v) {
                     let w = self.wm_add(id, attr, v, false);
                     self.slots[s].wmes.insert(0, (v, w));
+                    // An o-supported WME made in a substate: record what it depends on.
+                    let support: Vec<(u64, u32)> = self.slots[s]
+                        .of(PrefType::Acceptable)
+                        .iter()
+                        .map(|p| self.pref(*p))
+                        .filter(|p| p.value == v && p.o_supported && p.level > 1)
+                        .filter_map(|p| p.inst.map(|i| (i.0, p.level)))
+                        .collect();
+                    for (k, level) in support {
+                        self.elaborate_gds(k, level);
+                    }
                 }
             }
         }

@@ -83,6 +83,7 @@ impl Agent {
             attribute,
             items: Vec::new(),
             counts: Vec::new(),
+            gds: Default::default(),
         });
         if superstate.is_some() {
             self.update_items(level as usize - 1, items);
