@@ -4,9 +4,12 @@
 
 pub mod check;
 pub mod hrta;
+pub mod run;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
+
+pub mod graph;
 
 /// cognicell: a cognitive control unit for human-robot assembly cells.
 #[derive(Parser, Debug)]
@@ -22,6 +25,8 @@ pub struct Cli {
 pub enum Command {
     /// Print the version and the built-in knowledge levels.
     Version,
+    /// Run a Soar agent: load rule files, run decision cycles, print the trace and stats.
+    Run(run::RunArgs),
     /// Check rule files: parse, follow `source`, expand `gp`, make Soar's pre-load checks.
     Check(check::CheckArgs),
     /// Human-robot workplaces: simulate a cycle, optimize the task allocation.
@@ -30,6 +35,8 @@ pub enum Command {
         #[command(subcommand)]
         command: hrta::HrtaCommand,
     },
+    /// Draw a product's assembly state graph (DOT or SVG), or count it (`graph stats`).
+    Graph(Box<graph::GraphArgs>),
 }
 
 /// Parse the process arguments, run the command and return its exit code.
@@ -48,6 +55,8 @@ pub fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Check(args) => check::run(&args),
+        Command::Run(args) => run::run(&args),
         Command::Hrta { command } => hrta::run(command),
+        Command::Graph(args) => graph::run(&args),
     }
 }

@@ -32,8 +32,18 @@ pub fn load(path: &Path) -> Result<Workplace, HrtaError> {
 }
 
 /// Check a workplace given as text; `path` names it in messages and anchors a relative
-/// `layout = "..."` reference.
+/// `layout = "..."` reference, which is read from disk.
 pub fn parse(text: &str, path: &Path) -> Result<Workplace, HrtaError> {
+    parse_with(text, path, &|p: &Path| std::fs::read_to_string(p))
+}
+
+/// Like [`parse`], reading a referenced layout file with `read_layout` (so that embedded
+/// examples and tests need no files).
+pub fn parse_with(
+    text: &str,
+    path: &Path,
+    read_layout: &dyn Fn(&Path) -> std::io::Result<String>,
+) -> Result<Workplace, HrtaError> {
     let mut doc: FileDoc = from_toml(text, path)?;
     let mut layout_src: Option<(PathBuf, String)> = None;
     if let Some(rel) = doc.layout.clone() {
@@ -47,12 +57,9 @@ pub fn parse(text: &str, path: &Path) -> Result<Workplace, HrtaError> {
             ));
         }
         let lpath = path.parent().unwrap_or(Path::new(".")).join(&rel);
-        let ltext = read(&lpath).map_err(|e| match e {
-            HrtaError::Io { source, .. } => HrtaError::Invalid {
-                at: locate(path, text, &here.key("layout")),
-                message: format!("cannot read layout file {}: {source}", lpath.display()),
-            },
-            other => other,
+        let ltext = read_layout(&lpath).map_err(|source| HrtaError::Invalid {
+            at: locate(path, text, &here.key("layout")),
+            message: format!("cannot read layout file {}: {source}", lpath.display()),
         })?;
         let ldoc: FileDoc = from_toml(&ltext, &lpath)?;
         if let Some(k) = work_keys_present(&ldoc).first() {
@@ -492,7 +499,15 @@ impl<'a> Builder<'a> {
                 movable: false,
             });
         }
-        // Who holds what.
+        self.containment()?;
+        self.place_all()?;
+        self.every_object_somewhere()
+    }
+
+    /// Who holds what: homes, parents, and no container inside itself.
+    fn containment(&mut self) -> R<()> {
+        let root = FieldPath::root();
+        let doc = self.doc;
         for (i, c) in doc.containers.iter().enumerate() {
             let here = root.key("containers").index(i).key("holds");
             for (j, held) in c.holds.iter().enumerate() {
@@ -537,7 +552,11 @@ impl<'a> Builder<'a> {
                 k = par;
             }
         }
-        // Parents before children: order by nesting depth.
+        Ok(())
+    }
+
+    /// Resolve every container's geometry, parents before children.
+    fn place_all(&mut self) -> R<()> {
         let depth = |mut k: usize, cs: &[Container]| {
             let mut d = 0;
             while let Some(par) = cs[k].parent {
@@ -551,13 +570,19 @@ impl<'a> Builder<'a> {
         for i in order {
             self.place_container(i)?;
         }
-        for (o, obj) in self.objects.iter().enumerate() {
+        Ok(())
+    }
+
+    /// Every tool and part starts in some container.
+    fn every_object_somewhere(&self) -> R<()> {
+        let root = FieldPath::root();
+        let doc = self.doc;
+        for obj in &self.objects {
             if obj.kind != ObjectKind::Container && obj.home.is_none() {
                 let (key, idx) = match obj.kind {
                     ObjectKind::Tool => ("tools", doc.tools.iter().position(|t| t.id == obj.id)),
                     _ => ("parts", doc.parts.iter().position(|t| t.id == obj.id)),
                 };
-                let _ = o;
                 return Err(self.ctx.err(
                     &root.key(key).index(idx.unwrap_or(0)).key("id"),
                     format!(

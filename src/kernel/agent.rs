@@ -13,7 +13,6 @@ use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, non_context_values};
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
 use crate::lang::ast;
-use crate::rete::naive::NaiveMatcher;
 use crate::rete::{Ctx, MatchChange, Matcher, RuleId, Token, bindings};
 use crate::trace::{Event, Tracer};
 use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
@@ -78,7 +77,7 @@ impl Default for Settings {
 /// Counters, as Soar's `stats` reports them.
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct Stats {
-    /// Decision cycles completed.
+    /// Decision phases run (what Soar's `stats` calls decisions).
     pub decisions: u64,
     /// Elaboration cycles.
     pub elaboration_cycles: u64,
@@ -117,6 +116,8 @@ pub enum StopReason {
     DecisionLimit,
     /// The goal stack grew past `max-goal-depth`.
     GoalDepthExceeded,
+    /// The environment reported that it is finished.
+    EnvironmentDone,
 }
 
 #[derive(Clone, Debug)]
@@ -124,15 +125,22 @@ pub(super) struct Inst {
     pub(super) prod: usize,
     pub(super) rule: RuleId,
     pub(super) token: Box<[WmeId]>,
+    /// The token's timetags: unlike WME indices they are never reused, so they name
+    /// the instantiation for as long as it lives.
+    pub(super) key: Box<[u64]>,
     pub(super) level: u32,
     pub(super) prefs: Vec<PrefId>,
     pub(super) o: bool,
 }
 
+/// The evaluated fields of a preference an action makes: id, attribute, value, referent.
+type MadePref = (Symbol, Symbol, Symbol, Option<Symbol>);
+
 #[derive(Clone, Debug)]
 pub(super) struct Pending {
     pub(super) rule: RuleId,
     pub(super) token: Box<[WmeId]>,
+    pub(super) key: Box<[u64]>,
     pub(super) level: u32,
     pub(super) o: bool,
 }
@@ -152,6 +160,9 @@ pub(super) struct Goal {
     pub(super) items: Vec<(Symbol, WmeId)>,
     /// `^item-count` and `^non-numeric*` WMEs.
     pub(super) counts: Vec<WmeId>,
+    /// The goal dependency set: timetags of superstate WMEs that the state's o-supported
+    /// WMEs depend on. Removing one removes the state (Soar 9.6's GDS).
+    pub(super) gds: std::collections::HashSet<u64>,
 }
 
 /// Well-known symbols.
@@ -179,7 +190,7 @@ pub struct Agent {
     pub(super) by_rule: HashMap<RuleId, usize>,
     pub(super) by_name: HashMap<String, usize>,
     pub(super) insts: HashMap<u64, Inst>,
-    pub(super) inst_by_token: HashMap<(RuleId, Box<[WmeId]>), u64>,
+    pub(super) inst_by_token: HashMap<(RuleId, Box<[u64]>), u64>,
     pub(super) next_inst: u64,
     pub(super) pending: Vec<Pending>,
     pub(super) retractions: Vec<(u64, u32)>,
@@ -213,6 +224,8 @@ pub struct Agent {
     pub(super) changes: Vec<MatchChange>,
     /// The goal stack outgrew `max-goal-depth`.
     pub(super) goal_depth_exceeded: bool,
+    /// Whole decision cycles completed (through the output phase).
+    pub(super) cycles: u64,
     /// Warnings produced while running (bad RHS calls, max elaborations).
     pub warnings: Vec<String>,
 }
@@ -262,6 +275,7 @@ impl Agent {
             output_link: known.nil,
             changes: Vec::new(),
             goal_depth_exceeded: false,
+            cycles: 0,
             warnings: Vec::new(),
         };
         a.create_goal(None, ImpasseKind::None, None, &[]);
@@ -269,7 +283,11 @@ impl Agent {
         let io = a.new_id('I', 1);
         let il = a.new_id('I', 1);
         let ol = a.new_id('I', 1);
-        let (io_s, il_s, ol_s) = (a.syms.str("io"), a.syms.str("input-link"), a.syms.str("output-link"));
+        let (io_s, il_s, ol_s) = (
+            a.syms.str("io"),
+            a.syms.str("input-link"),
+            a.syms.str("output-link"),
+        );
         let w1 = a.wm_add(s1, io_s, io, false);
         let w2 = a.wm_add(io, il_s, il, false);
         let w3 = a.wm_add(io, ol_s, ol, false);
@@ -280,9 +298,9 @@ impl Agent {
         a
     }
 
-    /// A new agent using the default matcher.
+    /// A new agent using the RETE.
     pub fn new(seed: u64) -> Agent {
-        Agent::with_matcher(Box::new(NaiveMatcher::new()), seed)
+        Agent::with_matcher(Box::new(crate::rete::Rete::new()), seed)
     }
 
     /// Re-seed the random generator (Soar's `srand`).
@@ -323,13 +341,20 @@ impl Agent {
 
     /// The current match set of a production: each instantiation's WMEs.
     pub fn matches(&self, name: &str) -> Vec<Token> {
-        let Some(&i) = self.by_name.get(name) else { return vec![] };
+        let Some(&i) = self.by_name.get(name) else {
+            return vec![];
+        };
         let rule = self.rule_of(i);
         self.matcher.match_set(rule)
     }
 
     pub(super) fn rule_of(&self, prod: usize) -> RuleId {
-        *self.by_rule.iter().find(|(_, p)| **p == prod).map(|(r, _)| r).expect("rule of production")
+        *self
+            .by_rule
+            .iter()
+            .find(|(_, p)| **p == prod)
+            .map(|(r, _)| r)
+            .expect("rule of production")
     }
 
     pub(super) fn new_id(&mut self, letter: char, level: u32) -> Symbol {
@@ -372,13 +397,20 @@ impl Agent {
 
     /// Excise a production: its instantiations retract. Returns whether it existed.
     pub fn excise(&mut self, name: &str) -> bool {
-        let Some(idx) = self.by_name.remove(name) else { return false };
+        let Some(idx) = self.by_name.remove(name) else {
+            return false;
+        };
         let rule = self.rule_of(idx);
         let ctx = Ctx::new(&self.wm, &self.syms);
         self.matcher.remove_rule(rule, &ctx);
         self.take_matches();
         // Retract its instantiations now (as Soar's excise does).
-        let insts: Vec<u64> = self.insts.iter().filter(|(_, i)| i.prod == idx).map(|(k, _)| *k).collect();
+        let insts: Vec<u64> = self
+            .insts
+            .iter()
+            .filter(|(_, i)| i.prod == idx)
+            .map(|(k, _)| *k)
+            .collect();
         for k in insts {
             self.retract_instantiation(k);
         }
@@ -391,7 +423,13 @@ impl Agent {
 
     // ----- working memory -----
 
-    pub(super) fn wm_add(&mut self, id: Symbol, attr: Symbol, value: Symbol, acceptable: bool) -> WmeId {
+    pub(super) fn wm_add(
+        &mut self,
+        id: Symbol,
+        attr: Symbol,
+        value: Symbol,
+        acceptable: bool,
+    ) -> WmeId {
         let w = self.wm.add(id, attr, value, acceptable);
         self.add_buffer.push(w);
         self.stats.wme_additions += 1;
@@ -402,7 +440,11 @@ impl Agent {
             }
         }
         if self.tracer.wants(4) {
-            let e = Event::Wme { add: true, timetag: self.wm.wme(w).timetag, text: self.wme_text(w) };
+            let e = Event::Wme {
+                add: true,
+                timetag: self.wm.wme(w).timetag,
+                text: self.wme_text(w),
+            };
             self.tracer.emit(&e);
         }
         w
@@ -435,7 +477,11 @@ impl Agent {
         if let Some(pos) = self.add_buffer.iter().position(|x| *x == w) {
             self.add_buffer.remove(pos);
             if self.tracer.wants(4) {
-                let e = Event::Wme { add: false, timetag: self.wm.wme(w).timetag, text: self.wme_text(w) };
+                let e = Event::Wme {
+                    add: false,
+                    timetag: self.wm.wme(w).timetag,
+                    text: self.wme_text(w),
+                };
                 self.tracer.emit(&e);
             }
             self.wm.remove(w);
@@ -449,28 +495,79 @@ impl Agent {
 
     /// Apply buffered WME changes to the matcher (Soar's `do_buffered_wm_changes`).
     pub(super) fn flush_wm(&mut self) {
-        let adds = std::mem::take(&mut self.add_buffer);
-        for w in adds.into_iter().rev() {
-            let ctx = Ctx::new(&self.wm, &self.syms);
-            self.matcher.add_wme(w, &ctx);
-            self.take_matches();
-        }
-        let removes = std::mem::take(&mut self.remove_buffer);
-        for w in removes.into_iter().rev() {
-            if self.wm.get(w).is_none() {
-                continue;
+        while !self.add_buffer.is_empty() || !self.remove_buffer.is_empty() {
+            let adds = std::mem::take(&mut self.add_buffer);
+            for w in adds.into_iter().rev() {
+                let ctx = Ctx::new(&self.wm, &self.syms);
+                self.matcher.add_wme(w, &ctx);
+                self.take_matches();
             }
-            if self.tracer.wants(4) {
-                let e = Event::Wme { add: false, timetag: self.wm.wme(w).timetag, text: self.wme_text(w) };
-                self.tracer.emit(&e);
+            let removes = std::mem::take(&mut self.remove_buffer);
+            let mut invalid: Option<usize> = None;
+            for w in removes.into_iter().rev() {
+                let Some(wme) = self.wm.get(w) else { continue };
+                let tt = wme.timetag;
+                if let Some(g) = (1..self.goals.len()).find(|g| self.goals[*g].gds.contains(&tt)) {
+                    invalid = Some(invalid.map_or(g, |x| x.min(g)));
+                }
+                if self.tracer.wants(4) {
+                    let e = Event::Wme { add: false, timetag: tt, text: self.wme_text(w) };
+                    self.tracer.emit(&e);
+                }
+                let ctx = Ctx::new(&self.wm, &self.syms);
+                self.matcher.remove_wme(w, &ctx);
+                // Retracted tokens still name the WME: read their timetags first.
+                self.take_matches();
+                self.wm.remove(w);
+                self.stats.wme_removals += 1;
             }
-            let ctx = Ctx::new(&self.wm, &self.syms);
-            self.matcher.remove_wme(w, &ctx);
-            self.wm.remove(w);
-            self.stats.wme_removals += 1;
-            self.take_matches();
+            // A WME of a goal dependency set went away: that state and all below it go.
+            if let Some(g) = invalid
+                && g < self.goals.len()
+            {
+                self.remove_goals_from(g);
+            }
         }
         self.stats.max_wm_size = self.stats.max_wm_size.max(self.wm.len());
+    }
+
+    /// Add to the GDS of the state at `level` the superstate WMEs that instantiation `key`
+    /// tested, following local i-supported WMEs back to what they were made from
+    /// (Soar's `elaborate_gds`).
+    pub(super) fn elaborate_gds(&mut self, key: u64, level: u32) {
+        let g = level as usize - 1;
+        if g == 0 || g >= self.goals.len() {
+            return;
+        }
+        let mut stack = vec![key];
+        let mut seen = std::collections::HashSet::new();
+        while let Some(k) = stack.pop() {
+            if !seen.insert(k) {
+                continue;
+            }
+            let Some(inst) = self.insts.get(&k) else { continue };
+            for w in inst.token.iter() {
+                let Some(wme) = self.wm.get(*w) else { continue };
+                let l = self.level_of(wme.id);
+                if l != 0 && l < level {
+                    self.goals[g].gds.insert(wme.timetag);
+                } else if l == level
+                    && let Some(&s) = self.slot_index.get(&(wme.id, wme.attr))
+                {
+                    for list in &self.slots[s].lists {
+                        for p in list {
+                            let p = self.pref(*p);
+                            if p.value == wme.value
+                                && !p.o_supported
+                                && let Some(i) = p.inst
+                            {
+                                stack.push(i.0);
+                            }
+                        }
+                    }
+                }
+            }
+        }
     }
 
     /// Text of a WME, `(S1 ^name hanoi)`.
@@ -498,6 +595,19 @@ impl Agent {
         self.flush_wm();
     }
 
+    /// The WMEs whose identifier is `id`: `(attribute, value, wme)` in timetag order
+    /// (what an environment reads under the output link).
+    pub fn children(&self, id: Symbol) -> Vec<(Symbol, Symbol, WmeId)> {
+        let mut v: Vec<(u64, Symbol, Symbol, WmeId)> = self
+            .wm
+            .iter()
+            .filter(|(_, w)| w.id == id && !w.acceptable)
+            .map(|(i, w)| (w.timetag, w.attr, w.value, i))
+            .collect();
+        v.sort_by_key(|x| x.0);
+        v.into_iter().map(|(_, a, b, c)| (a, b, c)).collect()
+    }
+
     /// A new identifier for input structures (level 1).
     pub fn new_input_id(&mut self, letter: char) -> Symbol {
         self.new_id(letter, 1)
@@ -508,18 +618,40 @@ impl Agent {
     pub(super) fn take_matches(&mut self) {
         let mut changes = std::mem::take(&mut self.changes);
         self.matcher.take_changes(&mut changes);
+        // Soar's RETE activates the productions added last first when one WME change
+        // completes several matches; its match lists are then fired newest first. Order
+        // the matches of one change the same way, whatever order the matcher found them in,
+        // so that instantiations fire (and name new identifiers) in Soar's order.
+        changes.sort_by_key(|c| match c {
+            MatchChange::Retract { .. } => (0, u32::MAX),
+            MatchChange::Assert { rule, .. } => (1, u32::MAX - self.load_order(*rule)),
+        });
         for c in changes.drain(..) {
             match c {
                 MatchChange::Assert { rule, token } => {
-                    let Some(&prod) = self.by_rule.get(&rule) else { continue };
+                    let Some(&prod) = self.by_rule.get(&rule) else {
+                        continue;
+                    };
                     let level = self.match_level(&token.wmes);
                     let o = self.classify(prod, rule, &token);
-                    self.pending.push(Pending { rule, token: token.wmes, level, o });
+                    let key = self.timetags(&token.wmes);
+                    self.pending.push(Pending {
+                        rule,
+                        token: token.wmes,
+                        key,
+                        level,
+                        o,
+                    });
                 }
                 MatchChange::Retract { rule, token } => {
-                    if let Some(pos) = self.pending.iter().rposition(|p| p.rule == rule && p.token == token.wmes) {
+                    let key = self.timetags(&token.wmes);
+                    if let Some(pos) = self
+                        .pending
+                        .iter()
+                        .rposition(|p| p.rule == rule && p.key == key)
+                    {
                         self.pending.remove(pos);
-                    } else if let Some(&k) = self.inst_by_token.get(&(rule, token.wmes.clone())) {
+                    } else if let Some(&k) = self.inst_by_token.get(&(rule, key)) {
                         let level = self.insts[&k].level;
                         self.retractions.push((k, level));
                     }
@@ -527,6 +659,16 @@ impl Agent {
             }
         }
         self.changes = changes;
+    }
+
+    /// The timetags of a token's WMEs (all live while the token is reported).
+    fn timetags(&self, wmes: &[WmeId]) -> Box<[u64]> {
+        wmes.iter().map(|w| self.wm.wme(*w).timetag).collect()
+    }
+
+    /// The position of a rule's production in load order.
+    fn load_order(&self, rule: RuleId) -> u32 {
+        self.by_rule.get(&rule).map(|p| *p as u32).unwrap_or(0)
     }
 
     /// The goal an instantiation matches at: the deepest state among its WMEs' identifiers.
@@ -558,7 +700,12 @@ impl Agent {
             RhsValue::Call(..) => None,
         };
         for a in &p.actions {
-            if let Action::Make { id, attr: RhsValue::Const(at), pref: PrefType::Acceptable, .. } = a
+            if let Action::Make {
+                id,
+                attr: RhsValue::Const(at),
+                pref: PrefType::Acceptable,
+                ..
+            } = a
                 && *at == self.known.operator
                 && let Some(s) = bound(id)
                 && self.syms.is_goal(s)
@@ -569,7 +716,8 @@ impl Agent {
         let mut lowest: Option<Symbol> = None;
         for w in token.wmes.iter() {
             let id = self.wm.wme(*w).id;
-            if self.syms.is_goal(id) && lowest.is_none_or(|l| self.level_of(id) > self.level_of(l)) {
+            if self.syms.is_goal(id) && lowest.is_none_or(|l| self.level_of(id) > self.level_of(l))
+            {
                 lowest = Some(id);
             }
         }
@@ -594,7 +742,14 @@ impl Agent {
 
     // ----- firing -----
 
-    pub(super) fn eval(&mut self, v: &RhsValue, b: &mut [Option<Symbol>], letters: &[char], level: u32, out: &mut String) -> Result<Option<Symbol>, String> {
+    pub(super) fn eval(
+        &mut self,
+        v: &RhsValue,
+        b: &mut [Option<Symbol>],
+        letters: &[char],
+        level: u32,
+        out: &mut String,
+    ) -> Result<Option<Symbol>, String> {
         Ok(match v {
             RhsValue::Const(c) => Some(*c),
             RhsValue::Var(x) => match b[*x as usize] {
@@ -613,7 +768,7 @@ impl Agent {
                         None => return Err(format!("an argument of ({name}) has no value")),
                     }
                 }
-                let decisions = self.stats.decisions + 1;
+                let decisions = self.stats.decisions;
                 let mut cx = FnCtx {
                     syms: &mut self.syms,
                     rng: &mut self.rng,
@@ -631,7 +786,13 @@ impl Agent {
         let prod_idx = self.by_rule[&p.rule];
         let prod = self.prods[prod_idx].take().expect("live production");
         let ctx = Ctx::new(&self.wm, &self.syms);
-        let mut b = bindings(&prod.lhs, &Token { wmes: p.token.clone() }, &ctx);
+        let mut b = bindings(
+            &prod.lhs,
+            &Token {
+                wmes: p.token.clone(),
+            },
+            &ctx,
+        );
         b.resize(prod.nvars, None);
         let key = self.next_inst;
         self.next_inst += 1;
@@ -639,17 +800,33 @@ impl Agent {
         let mut made = Vec::new();
         for a in &prod.actions {
             match a {
-                Action::Make { id, attr, value, pref, referent } => {
-                    let r = (|| -> Result<Option<(Symbol, Symbol, Symbol, Option<Symbol>)>, String> {
-                        let Some(idv) = self.eval(id, &mut b, &prod.letters, p.level, &mut out)? else {
+                Action::Make {
+                    id,
+                    attr,
+                    value,
+                    pref,
+                    referent,
+                } => {
+                    let r = (|| -> Result<Option<MadePref>, String> {
+                        let Some(idv) = self.eval(id, &mut b, &prod.letters, p.level, &mut out)?
+                        else {
                             return Ok(None);
                         };
                         if !idv.is_id() {
-                            return Err(format!("the identifier of an action is {}, not an identifier", self.syms.display(idv)));
+                            return Err(format!(
+                                "the identifier of an action is {}, not an identifier",
+                                self.syms.display(idv)
+                            ));
                         }
                         let lvl = self.level_of(idv);
-                        let Some(at) = self.eval(attr, &mut b, &prod.letters, lvl, &mut out)? else { return Ok(None) };
-                        let Some(val) = self.eval(value, &mut b, &prod.letters, lvl, &mut out)? else { return Ok(None) };
+                        let Some(at) = self.eval(attr, &mut b, &prod.letters, lvl, &mut out)?
+                        else {
+                            return Ok(None);
+                        };
+                        let Some(val) = self.eval(value, &mut b, &prod.letters, lvl, &mut out)?
+                        else {
+                            return Ok(None);
+                        };
                         let rf = match referent {
                             Some(r) => self.eval(r, &mut b, &prod.letters, lvl, &mut out)?,
                             None => None,
@@ -659,12 +836,18 @@ impl Agent {
                     match r {
                         Ok(Some((idv, at, val, rf))) => {
                             let mut ty = *pref;
-                            if ty == PrefType::BinaryIndifferent && rf.is_some_and(|r| r.as_f64().is_some()) {
+                            if ty == PrefType::BinaryIndifferent
+                                && rf.is_some_and(|r| r.as_f64().is_some())
+                            {
                                 ty = PrefType::NumericIndifferent;
                             }
                             if ty.is_binary() && rf.is_none() {
                                 continue;
                             }
+                            // A preference on a superstate's structure is a result: it
+                            // belongs to the superstate's level and outlives the substate.
+                            let id_level = self.level_of(idv);
+                            let level = if id_level != 0 && id_level < p.level { id_level } else { p.level };
                             let pid = self.alloc_pref(Pref {
                                 ty,
                                 id: idv,
@@ -673,7 +856,7 @@ impl Agent {
                                 referent: rf,
                                 o_supported: p.o,
                                 inst: Some(InstId(key)),
-                                level: p.level,
+                                level,
                                 production: prod_idx,
                                 in_tm: false,
                             });
@@ -696,7 +879,12 @@ impl Agent {
         }
         self.stats.firings += 1;
         if self.tracer.wants(3) {
-            self.tracer.emit(&Event::Firing { production: prod.name.clone(), retract: false, level: p.level, o_support: p.o });
+            self.tracer.emit(&Event::Firing {
+                production: prod.name.clone(),
+                retract: false,
+                level: p.level,
+                o_support: p.o,
+            });
         }
         if !out.is_empty() {
             self.tracer.emit(&Event::Output { text: out });
@@ -704,13 +892,26 @@ impl Agent {
         let mut prod = prod;
         prod.firings += 1;
         self.prods[prod_idx] = Some(prod);
-        self.inst_by_token.insert((p.rule, p.token.clone()), key);
-        self.insts.insert(key, Inst { prod: prod_idx, rule: p.rule, token: p.token, level: p.level, prefs: made, o: p.o });
+        self.inst_by_token.insert((p.rule, p.key.clone()), key);
+        self.insts.insert(
+            key,
+            Inst {
+                prod: prod_idx,
+                rule: p.rule,
+                token: p.token,
+                key: p.key,
+                level: p.level,
+                prefs: made,
+                o: p.o,
+            },
+        );
         key
     }
 
     pub(super) fn warn(&mut self, msg: String) {
-        self.tracer.emit(&Event::Warning { message: msg.clone() });
+        self.tracer.emit(&Event::Warning {
+            message: msg.clone(),
+        });
         if self.warnings.len() < 1000 {
             self.warnings.push(msg);
         }
@@ -740,16 +941,25 @@ impl Agent {
     }
 
     pub(super) fn retract_instantiation(&mut self, key: u64) {
-        let Some(inst) = self.insts.remove(&key) else { return };
-        self.inst_by_token.remove(&(inst.rule, inst.token.clone()));
+        let Some(inst) = self.insts.remove(&key) else {
+            return;
+        };
+        self.inst_by_token.remove(&(inst.rule, inst.key.clone()));
         if self.tracer.wants(3)
             && let Some(p) = self.prods[inst.prod].as_ref()
         {
-            let e = Event::Firing { production: p.name.clone(), retract: true, level: inst.level, o_support: inst.o };
+            let e = Event::Firing {
+                production: p.name.clone(),
+                retract: true,
+                level: inst.level,
+                o_support: inst.o,
+            };
             self.tracer.emit(&e);
         }
         for pid in inst.prefs {
-            let Some(p) = self.prefs[pid.0 as usize].as_ref() else { continue };
+            let Some(p) = self.prefs[pid.0 as usize].as_ref() else {
+                continue;
+            };
             if p.inst != Some(InstId(key)) {
                 continue;
             }
@@ -802,7 +1012,10 @@ impl Agent {
             }
         }
         let list = &self.slots[s].lists[p.ty.index()];
-        let pos = list.iter().position(|q| self.pref(*q).level >= p.level).unwrap_or(list.len());
+        let pos = list
+            .iter()
+            .position(|q| self.pref(*q).level >= p.level)
+            .unwrap_or(list.len());
         self.slots[s].lists[p.ty.index()].insert(pos, pid);
         self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = true;
         self.mark_changed(s);
@@ -814,14 +1027,22 @@ impl Agent {
             }
         }
         if self.tracer.wants(5) {
-            let e = Event::Preference { add: true, text: self.pref_text(pid), production: self.prod_name(p.production) };
+            let e = Event::Preference {
+                add: true,
+                text: self.pref_text(pid),
+                production: self.prod_name(p.production),
+            };
             self.tracer.emit(&e);
         }
         true
     }
 
     pub(super) fn prod_name(&self, i: usize) -> String {
-        self.prods.get(i).and_then(|p| p.as_ref()).map(|p| p.name.clone()).unwrap_or_default()
+        self.prods
+            .get(i)
+            .and_then(|p| p.as_ref())
+            .map(|p| p.name.clone())
+            .unwrap_or_default()
     }
 
     pub(super) fn remove_pref_from_tm(&mut self, pid: PrefId) {
@@ -832,7 +1053,11 @@ impl Agent {
         }
         self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = false;
         if self.tracer.wants(5) {
-            let e = Event::Preference { add: false, text: self.pref_text(pid), production: self.prod_name(p.production) };
+            let e = Event::Preference {
+                add: false,
+                text: self.pref_text(pid),
+                production: self.prod_name(p.production),
+            };
             self.tracer.emit(&e);
         }
     }
@@ -840,7 +1065,10 @@ impl Agent {
     /// A preference as Soar prints it: `(S1 ^operator O1 +)`, `(S1 ^operator O1 > O2)`.
     pub(super) fn pref_text(&self, pid: PrefId) -> String {
         let p = self.pref(pid);
-        let r = p.referent.map(|r| format!(" {}", self.syms.display(r))).unwrap_or_default();
+        let r = p
+            .referent
+            .map(|r| format!(" {}", self.syms.display(r)))
+            .unwrap_or_default();
         format!(
             "({} ^{} {} {}{r})",
             self.syms.display(p.id),
@@ -856,14 +1084,20 @@ impl Agent {
             let prefs = self.insts[k].prefs.clone();
             for pid in prefs.iter().rev() {
                 let p = self.pref(*pid).clone();
-                if p.ty == PrefType::Reject && p.o_supported {
-                    if let Some(&s) = self.slot_index.get(&(p.id, p.attr)) {
-                        let all: Vec<PrefId> = self.slots[s].lists.iter().flatten().copied().collect();
+                if p.ty == PrefType::Reject
+                    && p.o_supported
+                    && let Some(&s) = self.slot_index.get(&(p.id, p.attr))
+                {
+                    {
+                        let all: Vec<PrefId> =
+                            self.slots[s].lists.iter().flatten().copied().collect();
                         for q in all {
                             if self.pref(q).value == p.value {
                                 self.remove_pref_from_tm(q);
                                 let qi = self.pref(q).inst;
-                                if qi.is_none() || !qi.is_some_and(|i| self.insts.contains_key(&i.0)) {
+                                if qi.is_none()
+                                    || !qi.is_some_and(|i| self.insts.contains_key(&i.0))
+                                {
                                     self.free_pref(q);
                                 }
                             }
@@ -875,7 +1109,9 @@ impl Agent {
         for k in fired.iter().rev() {
             let prefs = self.insts[k].prefs.clone();
             for pid in prefs.iter().rev() {
-                let Some(p) = self.prefs[pid.0 as usize].as_ref() else { continue };
+                let Some(p) = self.prefs[pid.0 as usize].as_ref() else {
+                    continue;
+                };
                 if p.ty == PrefType::Reject && p.o_supported {
                     continue;
                 }
@@ -895,7 +1131,10 @@ impl Agent {
                 continue;
             }
             self.slots[s].changed = false;
-            let wanted: Vec<Symbol> = non_context_values(&self.slots[s], &self.prefs).iter().map(|p| self.pref(*p).value).collect();
+            let wanted: Vec<Symbol> = non_context_values(&self.slots[s], &self.prefs)
+                .iter()
+                .map(|p| self.pref(*p).value)
+                .collect();
             let existing = self.slots[s].wmes.clone();
             for (v, w) in &existing {
                 if !wanted.contains(v) {
@@ -908,6 +1147,17 @@ impl Agent {
                 if !self.slots[s].wmes.iter().any(|(x, _)| *x == v) {
                     let w = self.wm_add(id, attr, v, false);
                     self.slots[s].wmes.insert(0, (v, w));
+                    // An o-supported WME made in a substate: record what it depends on.
+                    let support: Vec<(u64, u32)> = self.slots[s]
+                        .of(PrefType::Acceptable)
+                        .iter()
+                        .map(|p| self.pref(*p))
+                        .filter(|p| p.value == v && p.o_supported && p.level > 1)
+                        .filter_map(|p| p.inst.map(|i| (i.0, p.level)))
+                        .collect();
+                    for (k, level) in support {
+                        self.elaborate_gds(k, level);
+                    }
                 }
             }
         }
@@ -960,4 +1210,3 @@ impl Agent {
         self.flush_wm();
     }
 }
-

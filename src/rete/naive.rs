@@ -35,7 +35,8 @@ impl NaiveMatcher {
     fn refresh(&mut self, ctx: &Ctx) {
         for (r, rule) in self.rules.iter().enumerate() {
             let Some(rule) = rule else { continue };
-            let now: BTreeSet<Box<[WmeId]>> = matches_among(rule, ctx, &self.known).into_iter().collect();
+            let now: BTreeSet<Box<[WmeId]>> =
+                matches_among(rule, ctx, &self.known).into_iter().collect();
             let old = &mut self.sets[r];
             for gone in old.difference(&now) {
                 self.changes.push(MatchChange::Retract {
@@ -59,7 +60,10 @@ impl Matcher for NaiveMatcher {
         let id = RuleId(self.rules.len() as u32);
         let now: BTreeSet<_> = matches_among(&rule, ctx, &self.known).into_iter().collect();
         for t in &now {
-            self.changes.push(MatchChange::Assert { rule: id, token: Token { wmes: t.clone() } });
+            self.changes.push(MatchChange::Assert {
+                rule: id,
+                token: Token { wmes: t.clone() },
+            });
         }
         self.rules.push(Some(rule));
         self.sets.push(now);
@@ -70,7 +74,10 @@ impl Matcher for NaiveMatcher {
         if let Some(slot) = self.rules.get_mut(id.0 as usize) {
             *slot = None;
             for t in std::mem::take(&mut self.sets[id.0 as usize]) {
-                self.changes.push(MatchChange::Retract { rule: id, token: Token { wmes: t } });
+                self.changes.push(MatchChange::Retract {
+                    rule: id,
+                    token: Token { wmes: t },
+                });
             }
         }
     }
@@ -101,8 +108,12 @@ impl Matcher for NaiveMatcher {
 /// Every match of `rule` in working memory: the WMEs for its top-level positive patterns,
 /// in rule order.
 pub fn all_matches(rule: &Rule, ctx: &Ctx) -> Vec<Box<[WmeId]>> {
-    let wmes: Vec<(WmeId, Wme)> =
-        ctx.wm.iter().filter(|(id, _)| Some(*id) != ctx.hide).map(|(i, w)| (i, *w)).collect();
+    let wmes: Vec<(WmeId, Wme)> = ctx
+        .wm
+        .iter()
+        .filter(|(id, _)| Some(*id) != ctx.hide)
+        .map(|(i, w)| (i, *w))
+        .collect();
     matches_in(rule, &wmes, ctx.syms)
 }
 
@@ -133,7 +144,9 @@ fn bound_count(p: &Pattern, b: &[Option<Symbol>]) -> usize {
     for (i, f) in p.fields().iter().enumerate() {
         for t in f.iter() {
             match t {
-                Test::Eq(Operand::Var(v)) if b[*v as usize].is_some() => n += if i == 0 { 4 } else { 2 },
+                Test::Eq(Operand::Var(v)) if b[*v as usize].is_some() => {
+                    n += if i == 0 { 4 } else { 2 }
+                }
                 Test::Eq(Operand::Const(_)) => n += 1,
                 _ => {}
             }
@@ -156,7 +169,9 @@ fn search(
         .max_by_key(|i| (bound_count(pos[*i], b), usize::MAX - i));
     let Some(i) = next else {
         let picked: Vec<usize> = chosen.iter().map(|k| k.expect("assigned")).collect();
-        if all_hold(pos, &picked, wmes, syms, b) && rule.conds.iter().all(|c| negation_holds(c, wmes, syms, b)) {
+        if all_hold(pos, &picked, wmes, syms, b)
+            && rule.conds.iter().all(|c| negation_holds(c, wmes, syms, b))
+        {
             out.push(picked.iter().map(|&k| wmes[k].0).collect());
         }
         return;
@@ -200,7 +215,13 @@ fn unify(p: &Pattern, w: &Wme, syms: &Symbols, b: &mut [Option<Symbol>]) -> bool
 
 /// Whether test `t` holds for field value `val` under bindings `b`. With `lenient`, a test
 /// against an unbound variable counts as holding (to be checked again when bound).
-pub fn field_ok(t: &Test, val: Symbol, syms: &Symbols, b: &[Option<Symbol>], lenient: bool) -> bool {
+pub fn field_ok(
+    t: &Test,
+    val: Symbol,
+    syms: &Symbols,
+    b: &[Option<Symbol>],
+    lenient: bool,
+) -> bool {
     let operand = |o: &Operand| match o {
         Operand::Const(c) => Some(*c),
         Operand::Var(v) => b[*v as usize],

@@ -110,18 +110,29 @@ pub struct Tracer {
     text: Option<Box<dyn Write>>,
     json: Option<Box<dyn Write>>,
     captured: Option<String>,
+    /// Whether the text trace ends with a newline (Soar starts trace lines on a fresh line).
+    fresh_line: bool,
 }
 
 impl Default for Tracer {
     fn default() -> Self {
-        Tracer { watch: 1, text: None, json: None, captured: None }
+        Tracer {
+            watch: 1,
+            text: None,
+            json: None,
+            captured: None,
+            fresh_line: true,
+        }
     }
 }
 
 impl Tracer {
     /// A tracer that writes nothing.
     pub fn silent() -> Tracer {
-        Tracer { watch: 0, ..Default::default() }
+        Tracer {
+            watch: 0,
+            ..Default::default()
+        }
     }
 
     /// Send the text trace to `w`.
@@ -141,25 +152,35 @@ impl Tracer {
 
     /// The captured text so far, emptying the buffer.
     pub fn take_captured(&mut self) -> String {
-        self.captured.as_mut().map(std::mem::take).unwrap_or_default()
+        self.captured
+            .as_mut()
+            .map(std::mem::take)
+            .unwrap_or_default()
     }
 
     /// Whether an event needing watch level `level` would go anywhere.
     pub fn wants(&self, level: u8) -> bool {
-        self.json.is_some() || ((self.text.is_some() || self.captured.is_some()) && self.watch >= level)
+        self.json.is_some()
+            || ((self.text.is_some() || self.captured.is_some()) && self.watch >= level)
     }
 
     /// Record an event.
     pub fn emit(&mut self, e: &Event) {
-        if let Some(j) = self.json.as_mut() {
-            if let Ok(line) = serde_json::to_string(e) {
-                let _ = writeln!(j, "{line}");
-            }
+        if let Some(j) = self.json.as_mut()
+            && let Ok(line) = serde_json::to_string(e)
+        {
+            let _ = writeln!(j, "{line}");
         }
         if self.text.is_none() && self.captured.is_none() {
             return;
         }
-        if let Some(t) = text_line(e, self.watch) {
+        if let Some(mut t) = text_line(e, self.watch) {
+            if !self.fresh_line && !matches!(e, Event::Output { .. }) {
+                t.insert(0, '\n');
+            }
+            if let Some(last) = t.chars().last() {
+                self.fresh_line = last == '\n';
+            }
             if let Some(c) = self.captured.as_mut() {
                 c.push_str(&t);
             }
@@ -190,24 +211,49 @@ pub fn text_line(e: &Event, watch: u8) -> Option<String> {
     match e {
         Event::Output { text } => Some(text.clone()),
         Event::Warning { message } => Some(format!("Warning: {message}\n")),
-        Event::Operator { decision, level, id, name, .. } if watch >= 1 => Some(format!(
+        Event::Operator {
+            decision,
+            level,
+            id,
+            name,
+            ..
+        } if watch >= 1 => Some(format!(
             "{decision:>6}:{}O: {id}{}\n",
             indent(*level),
             name.as_ref().map(|n| format!(" ({n})")).unwrap_or_default()
         )),
-        Event::Substate { decision, level, id, impasse, .. } if watch >= 1 => {
-            Some(format!("{decision:>6}:{}==>S: {id} ({impasse})\n", indent(*level)))
-        }
+        Event::Substate {
+            decision,
+            level,
+            id,
+            impasse,
+            ..
+        } if watch >= 1 => Some(format!(
+            "{decision:>6}:{}==>S: {id} ({impasse})\n",
+            indent(*level)
+        )),
         Event::Phase { phase, .. } if watch >= 2 => Some(format!("--- {phase} phase ---\n")),
-        Event::Firing { production, retract, .. } if watch >= 3 => {
-            Some(format!("{} {production}\n", if *retract { "Retracting" } else { "Firing" }))
-        }
-        Event::Wme { add, timetag, text } if watch >= 4 => {
-            Some(format!("{}: ({timetag}: {})\n", if *add { "=>WM" } else { "<=WM" }, &text[1..text.len() - 1]))
-        }
-        Event::Preference { add, text, production } if watch >= 5 => {
-            Some(format!("{} {text} ({production})\n", if *add { "-->" } else { "<--" }))
-        }
+        Event::Firing {
+            production,
+            retract,
+            ..
+        } if watch >= 3 => Some(format!(
+            "{} {production}\n",
+            if *retract { "Retracting" } else { "Firing" }
+        )),
+        Event::Wme { add, timetag, text } if watch >= 4 => Some(format!(
+            "{}: ({timetag}: {})\n",
+            if *add { "=>WM" } else { "<=WM" },
+            &text[1..text.len() - 1]
+        )),
+        Event::Preference {
+            add,
+            text,
+            production,
+        } if watch >= 5 => Some(format!(
+            "{} {text} ({production})\n",
+            if *add { "-->" } else { "<--" }
+        )),
         _ => None,
     }
 }

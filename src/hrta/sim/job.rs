@@ -75,6 +75,9 @@ impl Simulator<'_> {
                 },
                 Phase::Approach => {
                     if !self.arrived(a, st) {
+                        if self.goal_left_area(a, st) {
+                            st.agents[a].phase = Phase::Stranded;
+                        }
                         return;
                     }
                     let ag = &mut st.agents[a];
@@ -105,9 +108,23 @@ impl Simulator<'_> {
                     }
                     return;
                 }
-                Phase::Done => return,
+                Phase::Done | Phase::Stranded => return,
             }
         }
+    }
+
+    /// True when the goal is outside the area and moving further out with a car.
+    fn goal_left_area(&self, a: usize, st: &SimState) -> bool {
+        let wp = self.wp;
+        let goal = st.agents[a].goal;
+        let p = st.world(wp, goal);
+        let (lo, hi) = wp.area;
+        let outside = p.x < lo.x || p.y < lo.y || p.x > hi.x || p.y > hi.y;
+        outside
+            && st
+                .frame_velocity(wp, goal.frame)
+                .dot(&(p - (lo + hi) / 2.0))
+                > 0.0
     }
 
     fn arrived(&self, a: usize, st: &SimState) -> bool {
@@ -171,21 +188,26 @@ impl Simulator<'_> {
         let obj = &wp.objects[o];
         let n = wp.objects.len();
         match (cat, obj.kind) {
-            (Category::Pick, ObjectKind::Tool) => st.tools[o] = Loc::Held(a as u16),
+            (Category::Pick, ObjectKind::Tool) => st.tools[o] = Loc::Held(a as u16, Vec2::zeros()),
             (Category::Place, ObjectKind::Tool) => st.tools[o] = Loc::Home,
             (Category::Pick, ObjectKind::Part) => st.parts[a * n + o] += 1,
             (Category::Place, ObjectKind::Part) => {
                 st.parts[a * n + o] = st.parts[a * n + o].saturating_sub(1);
             }
             (Category::Pick, ObjectKind::Container) => {
-                st.containers[obj.container.unwrap_or(0)] = Loc::Held(a as u16);
+                let c = obj.container.unwrap_or(0);
+                let off = match wp.containers[c].half {
+                    Some(_) => st.container_center(wp, c) - st.agents[a].pos,
+                    None => Vec2::zeros(),
+                };
+                st.containers[c] = Loc::Held(a as u16, off);
             }
             (Category::Place, ObjectKind::Container) => {
                 st.containers[obj.container.unwrap_or(0)] = Loc::Home;
             }
             (Category::Handle, ObjectKind::Container) => {
                 let c = obj.container.unwrap_or(0);
-                if st.containers[c] == Loc::Held(a as u16) {
+                if matches!(st.containers[c], Loc::Held(x, _) if x as usize == a) {
                     // A handled container is coupled to the car, like a trolley docked to
                     // the line: it travels with it from now on.
                     let k = wp.mounts[mount].car;
@@ -212,6 +234,33 @@ impl Simulator<'_> {
                 goal: st.world(self.wp, g.goal),
             });
         }
+    }
+
+    /// Re-plan while walking: keep the current path if it is still free (cars move), unless
+    /// the straight line has become free; plan anew only when the path is blocked.
+    pub(super) fn refresh_path(&self, a: usize, st: &mut SimState) {
+        let wp = self.wp;
+        let g = &st.agents[a];
+        let nav = &self.navs[a];
+        let goal = st.world(wp, g.goal);
+        let mut from = g.pos;
+        let mut free = true;
+        let ignore = nav.containing(from, &st.shifts) | nav.containing(goal, &st.shifts);
+        for w in &g.path[g.path_i..] {
+            let p = st.world(wp, *w);
+            free &= !nav.blocked(from, p, &st.shifts, ignore);
+            from = p;
+        }
+        free &= !nav.blocked(from, goal, &st.shifts, ignore);
+        if free && g.path_i < g.path.len() && nav.blocked(g.pos, goal, &st.shifts, ignore) {
+            st.agents[a].planned_at = st.t;
+            return;
+        }
+        if free && g.path_i >= g.path.len() {
+            st.agents[a].planned_at = st.t;
+            return;
+        }
+        self.replan(a, st);
     }
 
     /// Plan (again) from where agent `a` is to its goal.
@@ -249,8 +298,8 @@ impl Simulator<'_> {
                 let obj = &wp.objects[o];
                 if skill.destination == Destination::HolderOf && obj.kind == ObjectKind::Tool {
                     match st.tools[o] {
-                        Loc::Held(x) if x as usize == a => return here,
-                        Loc::Held(_) => return Resolved::Blocked,
+                        Loc::Held(x, _) if x as usize == a => return here,
+                        Loc::Held(..) => return Resolved::Blocked,
                         _ => {}
                     }
                 }
@@ -271,7 +320,7 @@ impl Simulator<'_> {
                     return self.container_goal(a, st, parent);
                 }
                 let goal = match k.access {
-                    Some(acc) => k.center + acc,
+                    Some(acc) => self.push_out(a, st, k.center + acc),
                     None => self.reach_goal(a, st, k.center, k.half.unwrap_or(Vec2::zeros())),
                 };
                 Resolved::Go(Waypoint {
@@ -305,7 +354,7 @@ impl Simulator<'_> {
         }
         let center = st.container_center(wp, k);
         let local = match wp.containers[k].access {
-            Some(acc) => acc,
+            Some(acc) => self.push_out(a, st, center + acc) - center,
             None => {
                 let half = wp.containers[k].half.unwrap_or(Vec2::zeros());
                 self.reach_goal(a, st, center, half) - center
@@ -343,9 +392,10 @@ impl Simulator<'_> {
         let k = mount.car;
         let shift = st.shifts[k];
         if let Some(stand) = mount.stand {
+            // A bigger body stands a little further out than the one the point was set for.
             return Waypoint {
                 frame: Frame::Car(k as u16),
-                local: stand,
+                local: self.push_out(a, st, shift + stand) - shift,
             };
         }
         let at = shift + mount.at;

@@ -31,6 +31,9 @@ pub enum EndReason {
     Deadlock,
     /// The simulated time reached `max_time_s`.
     TimeLimit,
+    /// An agent's destination left the workplace area with the car (the rest finished or
+    /// wait): the allocation cannot be completed.
+    Stranded,
 }
 
 /// The figures of one agent after a run.
@@ -160,7 +163,8 @@ impl<'w> Simulator<'w> {
         let mut steps = 0;
         for step in 1..=max_steps {
             steps = step;
-            st.set_time(wp, step as f64 * dt);
+            // Rounded so that reported times read 43.9, not 43.900000000000006.
+            st.set_time(wp, (step as f64 * dt * 1e9).round() / 1e9);
             for i in 0..st.order.len() {
                 let a = st.order[i];
                 self.motion(a, st, dt);
@@ -182,15 +186,21 @@ impl<'w> Simulator<'w> {
                 end = EndReason::Finished;
                 break;
             }
-            let stuck = st.agents.iter().all(|g| {
-                matches!(
-                    g.phase,
-                    Phase::Done | Phase::WaitPrecedence | Phase::WaitResource
-                )
-            });
-            if stuck {
-                end = EndReason::Deadlock;
-                break;
+            if all_waiting(st) {
+                // An agent earlier in this pass may have waited for a task that a later one
+                // finished in the same pass: give every agent one more look first.
+                for i in 0..st.order.len() {
+                    let a = st.order[i];
+                    self.job(a, alloc, st, rec);
+                }
+                if all_waiting(st) {
+                    end = if st.agents.iter().any(|g| g.phase == Phase::Stranded) {
+                        EndReason::Stranded
+                    } else {
+                        EndReason::Deadlock
+                    };
+                    break;
+                }
             }
         }
         self.outcome(st, end, steps)
@@ -249,6 +259,17 @@ pub fn fixed_obstacles(wp: &Workplace) -> Vec<ConvexPolygon> {
         }
     }
     v
+}
+
+/// True when every unfinished agent waits for another or is stranded: nothing can change
+/// any more.
+fn all_waiting(st: &SimState) -> bool {
+    st.agents.iter().all(|g| {
+        matches!(
+            g.phase,
+            Phase::Done | Phase::WaitPrecedence | Phase::WaitResource | Phase::Stranded
+        )
+    })
 }
 
 /// True when agent kind `a` evades agent kind `b` (workers have primacy over robots).
