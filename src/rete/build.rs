@@ -12,7 +12,7 @@ use super::alpha::{AlphaTest, AmemSpec, ConstTest};
 use super::beta::{BetaTest, JoinSpec, Kind, Loc, Node};
 use super::cond::{Cond, Operand, Pattern, Rel, Rule, Test, Var};
 use super::network::{Prod, Rete};
-use super::order::{eq_vars, plan};
+use super::order::{Hints, eq_vars, plan};
 use super::store::NONE;
 use super::{Ctx, RuleId};
 
@@ -56,6 +56,7 @@ struct Compiled {
 
 /// The state of one production's construction.
 struct Builder {
+    hints: Hints,
     var_loc: Vec<Option<Loc>>,
     nodes: Vec<u32>,
     steps: Vec<Step>,
@@ -70,6 +71,7 @@ impl Rete {
     pub(crate) fn build(&mut self, rule: Rule, cx: &Ctx) -> RuleId {
         let id = RuleId(self.prods.len() as u32);
         let mut b = Builder {
+            hints: Hints::for_rule(&rule, &self.multi),
             var_loc: vec![None; rule.nvars as usize],
             nodes: Vec::new(),
             steps: Vec::new(),
@@ -119,7 +121,7 @@ impl Rete {
     ) -> (u32, u16) {
         let (mut parent, mut depth) = at;
         let bound: Vec<bool> = b.var_loc.iter().map(Option::is_some).collect();
-        let order = plan(conds, &bound);
+        let order = plan(conds, &bound, &b.hints);
         let mut deferred = Vec::new();
         for (k, &i) in order.iter().enumerate() {
             let entry = k == 0 && ncc.is_some();

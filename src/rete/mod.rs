@@ -101,6 +101,9 @@ pub trait Matcher {
     fn take_changes(&mut self, out: &mut Vec<MatchChange>);
     /// The current match set of a rule (for inspection and tests), in no particular order.
     fn match_set(&self, rule: RuleId) -> Vec<Token>;
+    /// A hint from `multi-attributes attr n`: objects have about `n` values of `attr`
+    /// (the RETE orders joins by it; others ignore it). Give it before adding the rules.
+    fn set_multi_attribute(&mut self, _attr: Symbol, _n: u32) {}
     /// How the matcher holds a rule, for `print --internal` (the RETE: its join order and
     /// nodes); `None` when the matcher has nothing to show.
     fn describe(&self, _rule: RuleId, _syms: &Symbols) -> Option<String> {

@@ -85,6 +85,8 @@ pub struct Rete {
     pub(crate) epoch: u32,
     pub(crate) counters: Counters,
     pub(crate) canonical: bool,
+    /// Declared number of values per attribute (`multi-attributes`), for join ordering.
+    pub(crate) multi: FxMap<crate::wm::Symbol, u32>,
     scratch_amems: Vec<u32>,
     scratch_succ: Vec<u32>,
 }
@@ -112,6 +114,7 @@ impl Rete {
             epoch: 1,
             counters: Counters::default(),
             canonical: true,
+            multi: FxMap::default(),
             scratch_amems: Vec::new(),
             scratch_succ: Vec::new(),
         }
@@ -124,6 +127,13 @@ impl Rete {
     /// deterministic (the order of activations), and a little cheaper.
     pub fn set_canonical_order(&mut self, on: bool) {
         self.canonical = on;
+    }
+
+    /// Declare that `attr` has about `n` values per object (Soar's `multi-attributes`):
+    /// the join order of productions added afterwards treats following it as a fan-out
+    /// of `n` (undeclared attributes count as a few).
+    pub fn set_multi_attribute(&mut self, attr: crate::wm::Symbol, n: u32) {
+        self.multi.insert(attr, n);
     }
 
     /// Start a call: a new epoch for the tokens it makes.
@@ -263,6 +273,10 @@ impl Matcher for Rete {
     fn take_changes(&mut self, out: &mut Vec<MatchChange>) {
         out.append(&mut self.changes);
         self.mark = 0;
+    }
+
+    fn set_multi_attribute(&mut self, attr: crate::wm::Symbol, n: u32) {
+        Rete::set_multi_attribute(self, attr, n);
     }
 
     fn describe(&self, rule: RuleId, syms: &crate::wm::Symbols) -> Option<String> {

@@ -10,7 +10,45 @@
 //! together) and then by rule order. A negation is placed as soon as every variable it
 //! shares with the enclosing conditions is bound.
 
-use super::cond::{Cond, Operand, Pattern, Test, Var};
+use super::cond::{Cond, Operand, Pattern, Rule, Test, Var};
+use super::store::FxMap;
+use crate::wm::Symbol;
+
+/// What the planner knows beyond a level's conditions: which variables hold identifiers
+/// (they appear in some identifier field of the rule) and the fan-out users declared for
+/// attributes (Soar's `multi-attributes`).
+pub(crate) struct Hints {
+    /// Per variable: used as an identifier somewhere in the rule.
+    pub id_vars: Vec<bool>,
+    /// Declared number of values per attribute.
+    pub multi: FxMap<Symbol, u32>,
+}
+
+impl Hints {
+    /// The hints for `rule`.
+    pub(crate) fn for_rule(rule: &Rule, multi: &FxMap<Symbol, u32>) -> Hints {
+        fn walk(cs: &[Cond], ids: &mut [bool]) {
+            for c in cs {
+                match c {
+                    Cond::Pos(p) | Cond::Neg(p) => {
+                        for t in &p.id {
+                            if let Test::Eq(Operand::Var(v)) = t {
+                                ids[*v as usize] = true;
+                            }
+                        }
+                    }
+                    Cond::Ncc(cs) => walk(cs, ids),
+                }
+            }
+        }
+        let mut id_vars = vec![false; rule.nvars as usize];
+        walk(&rule.conds, &mut id_vars);
+        Hints {
+            id_vars,
+            multi: multi.clone(),
+        }
+    }
+}
 
 /// How a field of a pattern is known when the pattern is joined.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -33,16 +71,27 @@ fn field_known(tests: &[Test], bound: &[bool]) -> Known {
 }
 
 /// Estimated matches per incoming token of `p` when the variables in `bound` are bound.
-pub(crate) fn cost(p: &Pattern, bound: &[bool]) -> f64 {
+pub(crate) fn cost(p: &Pattern, bound: &[bool], hints: &Hints) -> f64 {
     let [id, attr, value] = p.fields().map(|f| field_known(f, bound));
     let known = |k: Known| k != Known::Free;
+    let declared = p.attr.iter().find_map(|t| match t {
+        Test::Eq(Operand::Const(a)) => hints.multi.get(a).copied(),
+        _ => None,
+    });
+    // A bound value that is an identifier: many objects may point to one object (all
+    // the holds on a peg), so finding them is no cheaper than following an attribute.
+    let value_is_id = p.value.iter().any(|t| {
+        matches!(t, Test::Eq(Operand::Var(v)) if bound[*v as usize] && hints.id_vars[*v as usize])
+    });
     let mut c = match (known(id), known(attr), known(value)) {
         (true, true, true) => 0.9,
+        (true, true, false) if declared.is_some() => declared.unwrap_or(1).max(1) as f64,
         // Acceptable preferences: a state has one per proposed operator, often many.
         (true, true, false) if p.acceptable => 10.0,
         (true, true, false) => 4.0,
         (true, false, true) => 4.0,
         (true, false, false) => 10.0,
+        (false, true, true) if value == Known::Bound && value_is_id => 6.0,
         (false, true, true) if value == Known::Bound => 2.0,
         // Objects with a given constant (`^name path-done`): usually few.
         (false, true, true) => 8.0,
@@ -103,6 +152,7 @@ fn best_positive(
     pos: &[usize],
     bound: &[bool],
     when: &[usize],
+    hints: &Hints,
 ) -> Option<(usize, f64)> {
     let recency = |p: &Pattern| {
         p.id.iter()
@@ -116,7 +166,7 @@ fn best_positive(
     let mut best: Option<(usize, (f64, usize))> = None;
     for (k, &i) in pos.iter().enumerate() {
         let Cond::Pos(p) = &conds[i] else { continue };
-        let key = (cost(p, bound), recency(p));
+        let key = (cost(p, bound, hints), recency(p));
         let better = match best {
             None => true,
             Some((_, b)) => key.0 < b.0 || (key.0 == b.0 && key.1 > b.1),
@@ -130,7 +180,7 @@ fn best_positive(
 
 /// The order (indices into `conds`) in which to build the conditions of one level (the
 /// top level or a conjunctive negation's body), given the variables bound before it.
-pub(crate) fn plan(conds: &[Cond], bound_before: &[bool]) -> Vec<usize> {
+pub(crate) fn plan(conds: &[Cond], bound_before: &[bool], hints: &Hints) -> Vec<usize> {
     let mut bound = bound_before.to_vec();
     // Variables this level's positive patterns bind.
     let mut bindable = bound_before.to_vec();
@@ -156,7 +206,7 @@ pub(crate) fn plan(conds: &[Cond], bound_before: &[bool]) -> Vec<usize> {
     }
     let mut order = Vec::with_capacity(conds.len());
     loop {
-        let best = best_positive(conds, &pos, &bound, &when);
+        let best = best_positive(conds, &pos, &bound, &when, hints);
         // A check (a pattern whose fields are all known) filters as cheaply as a
         // negation and keeps the chains of similar productions alike, so it goes first.
         let check = best.is_some_and(|(_, c)| c < 1.0);
@@ -208,6 +258,15 @@ mod tests {
     fn v(x: Var) -> Vec<Test> {
         vec![Test::Eq(Operand::Var(x))]
     }
+    fn hints(conds: &[Cond]) -> Hints {
+        let rule = Rule {
+            name: "t".into(),
+            conds: conds.to_vec(),
+            nvars: 8,
+            var_names: vec![],
+        };
+        Hints::for_rule(&rule, &FxMap::default())
+    }
 
     #[test]
     fn bound_value_lookup_beats_multivalued_attribute() {
@@ -230,7 +289,7 @@ mod tests {
         ];
         // The seating first (the state's first attribute), then its ^name2 (the object
         // reached most recently), then the guest found by name before the guest check.
-        assert_eq!(plan(&conds, &[false; 4]), vec![0, 2, 3, 1]);
+        assert_eq!(plan(&conds, &[false; 4], &hints(&conds)), vec![0, 2, 3, 1]);
     }
 
     #[test]
@@ -244,7 +303,7 @@ mod tests {
             Cond::Pos(pat(v(1), c(a), v(2))),
             Cond::Neg(pat(v(5), c(b), vec![])),
         ];
-        let order = plan(&conds, &[false; 6]);
+        let order = plan(&conds, &[false; 6], &hints(&conds));
         // The negation mentioning only a local variable goes first; the other right after
         // the pattern that binds <1>.
         assert_eq!(order, vec![3, 1, 0, 2]);
@@ -254,7 +313,7 @@ mod tests {
             Cond::Neg(pat(v(1), c(b), vec![])),
             Cond::Pos(pat(v(1), c(a), v(0))),
         ];
-        assert_eq!(plan(&conds, &[false; 6]), vec![0, 2, 1]);
+        assert_eq!(plan(&conds, &[false; 6], &hints(&conds)), vec![0, 2, 1]);
     }
 
     /// Regression (Manners, `prefer*make-path*over*path-done`): a preference rule
@@ -287,8 +346,63 @@ mod tests {
             Cond::Pos(pat(v(1), c(name), c(mp))),
             Cond::Pos(pat(v(2), c(name), c(pd))),
         ];
-        let order = plan(&conds, &[false; 3]);
+        let order = plan(&conds, &[false; 3], &hints(&conds));
         let at = |i| order.iter().position(|&x| x == i).expect("placed");
         assert!(at(3) < at(1), "{order:?}");
+    }
+
+    /// Regression (Towers of Hanoi, `desired-of-disk*satisfied`, 11 holds on one peg):
+    /// a hold must be reached from the state, where its disk test pins it, not looked up
+    /// through the peg (a reverse lookup on an identifier), or the joins enumerate
+    /// permutations of the holds on the peg.
+    #[test]
+    fn r_objects_pointing_at_one_identifier_are_pinned_first() {
+        let mut syms = Symbols::new();
+        let (holds, disk, on, name) = (
+            syms.str("holds"),
+            syms.str("disk"),
+            syms.str("on"),
+            syms.str("name"),
+        );
+        let c = |s| vec![Test::Eq(Operand::Const(s))];
+        let mut sid = v(0);
+        sid.push(Test::Goal);
+        // (state <s> ^holds <h1> <h2>) (<h1> ^disk <d1> ^on <p>) (<h2> ^disk <d2> ^on <p>)
+        // (<d1> ^name 1) (<d2> ^name 2) (<p> ^name 3)
+        let conds = vec![
+            Cond::Pos(pat(sid.clone(), c(holds), v(1))),
+            Cond::Pos(pat(sid, c(holds), v(2))),
+            Cond::Pos(pat(v(1), c(disk), v(3))),
+            Cond::Pos(pat(v(1), c(on), v(5))),
+            Cond::Pos(pat(v(2), c(disk), v(4))),
+            Cond::Pos(pat(v(2), c(on), v(5))),
+            Cond::Pos(pat(v(3), c(name), c(Symbol::Int(1)))),
+            Cond::Pos(pat(v(4), c(name), c(Symbol::Int(2)))),
+            Cond::Pos(pat(v(5), c(name), c(Symbol::Int(3)))),
+        ];
+        let order = plan(&conds, &[false; 6], &hints(&conds));
+        let at = |i| order.iter().position(|&x| x == i).expect("placed");
+        // <h2> is reached from the state, not looked up through the peg.
+        assert!(at(1) < at(5), "{order:?}");
+    }
+
+    #[test]
+    fn declared_multi_attributes_change_the_order() {
+        let mut syms = Symbols::new();
+        let (item, tag, x) = (syms.str("item"), syms.str("tag"), syms.str("x"));
+        let c = |s| vec![Test::Eq(Operand::Const(s))];
+        let mut sid = v(0);
+        sid.push(Test::Goal);
+        // (state <s> ^item <i>) (<i> ^tag x): by default items are followed from the state;
+        // declared as 100 per state, the tagged items are found first.
+        let conds = vec![
+            Cond::Pos(pat(sid.clone(), c(item), v(1))),
+            Cond::Pos(pat(v(1), c(tag), c(x))),
+        ];
+        let bound = [true, false];
+        let mut h = hints(&conds);
+        assert_eq!(plan(&conds, &bound, &h), vec![0, 1]);
+        h.multi.insert(item, 100);
+        assert_eq!(plan(&conds, &bound, &h), vec![1, 0]);
     }
 }
