@@ -10,7 +10,7 @@
 //! together) and then by rule order. A negation is placed as soon as every variable it
 //! shares with the enclosing conditions is bound.
 
-use super::cond::{Cond, Operand, Pattern, Rule, Test, Var};
+use super::cond::{Cond, Operand, Pattern, Rel, Rule, Test, Var};
 use super::store::FxMap;
 use crate::wm::Symbol;
 
@@ -106,15 +106,22 @@ pub(crate) fn cost(p: &Pattern, bound: &[bool], hints: &Hints) -> f64 {
     }
     for f in p.fields() {
         for t in f {
-            let filters = match t {
-                Test::OneOf(_) => true,
-                Test::Rel(_, Operand::Const(_)) => true,
-                Test::Rel(_, Operand::Var(v)) => bound[*v as usize],
-                _ => false,
+            // How much of the field's values a test lets through: `<>` excludes one value
+            // and `<=>` a kind, so they do not count; orderings and disjunctions keep
+            // about half.
+            let keep = |r: &Rel| {
+                if matches!(r, Rel::Ne | Rel::SameType) {
+                    1.0
+                } else {
+                    0.5
+                }
             };
-            if filters {
-                c *= 0.5;
-            }
+            c *= match t {
+                Test::OneOf(_) => 0.5,
+                Test::Rel(r, Operand::Const(_)) => keep(r),
+                Test::Rel(r, Operand::Var(v)) if bound[*v as usize] => keep(r),
+                _ => 1.0,
+            };
         }
     }
     c
@@ -404,5 +411,28 @@ mod tests {
         assert_eq!(plan(&conds, &bound, &h), vec![0, 1]);
         h.multi.insert(item, 100);
         assert_eq!(plan(&conds, &bound, &h), vec![1, 0]);
+    }
+
+    /// Regression (selection default rules, `compare*equal-evaluation-indifferent`): a
+    /// `<>` test does not make a pattern selective; the second evaluation is found by its
+    /// value instead of pairing every two evaluations.
+    #[test]
+    fn r_not_equal_is_not_a_filter() {
+        let mut syms = Symbols::new();
+        let (evaluation, value) = (syms.str("evaluation"), syms.str("numeric-value"));
+        let c = |s| vec![Test::Eq(Operand::Const(s))];
+        let mut sid = v(0);
+        sid.push(Test::Goal);
+        let mut e2 = v(2);
+        e2.push(Test::Rel(Rel::Ne, Operand::Var(1)));
+        // (state <s> ^evaluation <e1> ^evaluation {<> <e1> <e2>})
+        // (<e1> ^numeric-value <v>) (<e2> ^numeric-value <v>)
+        let conds = vec![
+            Cond::Pos(pat(sid.clone(), c(evaluation), v(1))),
+            Cond::Pos(pat(sid, c(evaluation), e2)),
+            Cond::Pos(pat(v(1), c(value), v(3))),
+            Cond::Pos(pat(v(2), c(value), v(3))),
+        ];
+        assert_eq!(plan(&conds, &[false; 4], &hints(&conds)), vec![0, 2, 3, 1]);
     }
 }
