@@ -15,6 +15,7 @@
 
 pub mod cell;
 pub mod cli;
+pub mod conformance;
 pub mod env;
 pub mod hrta;
 pub mod kernel;

@@ -125,6 +125,6 @@ fn towers_of_hanoi_first_decisions_follow_soars_trace_with_both_matchers() {
     ] {
         let (r, _, t) = run_with(&p, m, Some(n));
         assert_eq!(r, StopReason::DecisionLimit);
-        assert_eq!(decisions(&t), want[..n]);
+        assert_eq!(decisions(&t), want[..n as usize]);
     }
 }

@@ -3,6 +3,7 @@
 //! exit codes (0 success, 1 runtime failure, 2 bad usage or input).
 
 pub mod check;
+pub mod conformance;
 pub mod hrta;
 pub mod run;
 
@@ -27,6 +28,8 @@ pub enum Command {
     Version,
     /// Run a Soar agent: load rule files, run decision cycles, print the trace and stats.
     Run(run::RunArgs),
+    /// Run real Soar agents against an expectations file and print a table.
+    Conformance(conformance::ConformanceArgs),
     /// Check rule files: parse, follow `source`, expand `gp`, make Soar's pre-load checks.
     Check(check::CheckArgs),
     /// Human-robot workplaces: simulate a cycle, optimize the task allocation.
@@ -56,6 +59,7 @@ pub fn main() -> ExitCode {
         }
         Command::Check(args) => check::run(&args),
         Command::Run(args) => run::run(&args),
+        Command::Conformance(args) => conformance::run(&args),
         Command::Hrta { command } => hrta::run(command),
         Command::Graph(args) => graph::run(&args),
     }

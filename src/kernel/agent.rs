@@ -511,7 +511,11 @@ impl Agent {
                     invalid = Some(invalid.map_or(g, |x| x.min(g)));
                 }
                 if self.tracer.wants(4) {
-                    let e = Event::Wme { add: false, timetag: tt, text: self.wme_text(w) };
+                    let e = Event::Wme {
+                        add: false,
+                        timetag: tt,
+                        text: self.wme_text(w),
+                    };
                     self.tracer.emit(&e);
                 }
                 let ctx = Ctx::new(&self.wm, &self.syms);
@@ -545,7 +549,9 @@ impl Agent {
             if !seen.insert(k) {
                 continue;
             }
-            let Some(inst) = self.insts.get(&k) else { continue };
+            let Some(inst) = self.insts.get(&k) else {
+                continue;
+            };
             for w in inst.token.iter() {
                 let Some(wme) = self.wm.get(*w) else { continue };
                 let l = self.level_of(wme.id);
@@ -847,7 +853,11 @@ impl Agent {
                             // A preference on a superstate's structure is a result: it
                             // belongs to the superstate's level and outlives the substate.
                             let id_level = self.level_of(idv);
-                            let level = if id_level != 0 && id_level < p.level { id_level } else { p.level };
+                            let level = if id_level != 0 && id_level < p.level {
+                                id_level
+                            } else {
+                                p.level
+                            };
                             let pid = self.alloc_pref(Pref {
                                 ty,
                                 id: idv,
