@@ -321,6 +321,7 @@ impl Rete {
             succ_prev: NONE,
             linked: false,
             refs: 1,
+            made: 0,
         });
         if child && parent != NONE {
             self.nodes[parent].children.push(n);

@@ -40,13 +40,11 @@ impl Rete {
                 let keys: Vec<String> = step
                     .hash
                     .iter()
-                    .map(|&(f, v)| {
-                        format!("{}={}", FIELDS[f as usize], p.rule.var_names[v as usize])
-                    })
+                    .map(|&(f, v)| format!("{}={}", FIELDS[f as usize], var_name(&p.rule, v)))
                     .collect();
                 let _ = write!(line, "  hash {}", keys.join(" "));
             }
-            let _ = write!(line, "  [{} tokens", n.count);
+            let _ = write!(line, "  [{} tokens, {} made", n.count, n.made);
             if n.refs > 1 {
                 let _ = write!(line, ", shared by {}", n.refs);
             }
@@ -121,11 +119,7 @@ fn field_text(tests: &[&Test], rule: &Rule, syms: &Symbols) -> String {
 
 fn test_text(t: &Test, rule: &Rule, syms: &Symbols) -> String {
     let operand = |o: &Operand| match o {
-        Operand::Var(v) => rule
-            .var_names
-            .get(*v as usize)
-            .cloned()
-            .unwrap_or_else(|| format!("<#{v}>")),
+        Operand::Var(v) => var_name(rule, *v),
         Operand::Const(c) => sym(*c, syms),
     };
     match t {
@@ -137,6 +131,15 @@ fn test_text(t: &Test, rule: &Rule, syms: &Symbols) -> String {
         }
         Test::Goal => "state".to_string(),
         Test::Impasse => "impasse".to_string(),
+    }
+}
+
+/// A variable as written in Soar, `<name>` (the compiler may keep names without brackets).
+fn var_name(rule: &Rule, v: super::cond::Var) -> String {
+    match rule.var_names.get(v as usize) {
+        Some(n) if n.starts_with('<') => n.clone(),
+        Some(n) => format!("<{n}>"),
+        None => format!("<#{v}>"),
     }
 }
 

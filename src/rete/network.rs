@@ -42,8 +42,9 @@
 //! assert_eq!(rete.match_set(p).len(), 1);
 //! ```
 
-use super::alpha::{AlphaNet, BucketKey, fields};
+use super::alpha::{AlphaNet, fields};
 use super::beta::{BBucket, Kind, Node};
+use super::bucket::BucketMap;
 use super::build::ShareKey;
 use super::cond::Rule;
 use super::stats::Counters;
@@ -73,7 +74,7 @@ pub struct Rete {
     pub(crate) toks: Tokens,
     pub(crate) buckets: Pool<BBucket>,
     /// (node, key) → bucket of the node's memory, for hashed memories.
-    pub(crate) left: FxMap<BucketKey, u32>,
+    pub(crate) left: BucketMap,
     pub(crate) prods: Vec<Option<Prod>>,
     pub(crate) share: FxMap<ShareKey, u32>,
     /// Which WMEs (by arena index) the network holds.
@@ -102,7 +103,7 @@ impl Rete {
             nodes: Slots::default(),
             toks: Tokens::default(),
             buckets: Pool::default(),
-            left: FxMap::default(),
+            left: BucketMap::default(),
             prods: Vec::new(),
             share: FxMap::default(),
             known: Vec::new(),
@@ -141,6 +142,7 @@ impl Rete {
     pub(crate) fn activate(&mut self, node: u32, parent: u32, wme: u32, cx: &Ctx) {
         let t = self.toks.make(node, parent, wme, self.epoch);
         self.counters.left_activations += 1;
+        self.nodes[node].made += 1;
         match self.nodes[node].kind {
             Kind::Join(_) => self.join_left(node, t, cx),
             Kind::Neg(_) => self.neg_left(node, t, cx),
@@ -261,6 +263,10 @@ impl Matcher for Rete {
     fn take_changes(&mut self, out: &mut Vec<MatchChange>) {
         out.append(&mut self.changes);
         self.mark = 0;
+    }
+
+    fn describe(&self, rule: RuleId, syms: &crate::wm::Symbols) -> Option<String> {
+        Some(Rete::describe(self, rule, syms))
     }
 
     fn match_set(&self, rule: RuleId) -> Vec<Token> {

@@ -38,11 +38,14 @@ pub(crate) fn cost(p: &Pattern, bound: &[bool]) -> f64 {
     let known = |k: Known| k != Known::Free;
     let mut c = match (known(id), known(attr), known(value)) {
         (true, true, true) => 0.9,
+        // Acceptable preferences: a state has one per proposed operator, often many.
+        (true, true, false) if p.acceptable => 10.0,
         (true, true, false) => 4.0,
         (true, false, true) => 4.0,
         (true, false, false) => 10.0,
         (false, true, true) if value == Known::Bound => 2.0,
-        (false, true, true) => 20.0,
+        // Objects with a given constant (`^name path-done`): usually few.
+        (false, true, true) => 8.0,
         (false, false, true) if value == Known::Bound => 10.0,
         (false, false, true) => 50.0,
         (false, true, false) => 200.0,
@@ -252,5 +255,40 @@ mod tests {
             Cond::Pos(pat(v(1), c(a), v(0))),
         ];
         assert_eq!(plan(&conds, &[false; 6]), vec![0, 2, 1]);
+    }
+
+    /// Regression (Manners, `prefer*make-path*over*path-done`): a preference rule
+    /// comparing two proposed operators must find the second one by its name, not join
+    /// with every acceptable operator on the state first.
+    #[test]
+    fn r_second_proposal_found_by_name() {
+        let mut syms = Symbols::new();
+        let (operator, name, mp, pd) = (
+            syms.str("operator"),
+            syms.str("name"),
+            syms.str("make-path"),
+            syms.str("path-done"),
+        );
+        let c = |s| vec![Test::Eq(Operand::Const(s))];
+        let mut sid = v(0);
+        sid.push(Test::Goal);
+        let acc = |id, attr, value| {
+            Cond::Pos(Pattern {
+                id,
+                attr,
+                value,
+                acceptable: true,
+            })
+        };
+        // (state <s> ^operator <o1> + ^operator <o2> +) (<o1> ^name make-path) (<o2> ^name path-done)
+        let conds = vec![
+            acc(sid.clone(), c(operator), v(1)),
+            acc(sid, c(operator), v(2)),
+            Cond::Pos(pat(v(1), c(name), c(mp))),
+            Cond::Pos(pat(v(2), c(name), c(pd))),
+        ];
+        let order = plan(&conds, &[false; 3]);
+        let at = |i| order.iter().position(|&x| x == i).expect("placed");
+        assert!(at(3) < at(1), "{order:?}");
     }
 }
