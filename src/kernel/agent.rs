@@ -224,6 +224,8 @@ pub struct Agent {
     pub(super) changes: Vec<MatchChange>,
     /// The goal stack outgrew `max-goal-depth`.
     pub(super) goal_depth_exceeded: bool,
+    /// Justified results by the timetags of the WMEs they depend on.
+    pub(super) justified_by: HashMap<u64, Vec<PrefId>>,
     /// Whole decision cycles completed (through the output phase).
     pub(super) cycles: u64,
     /// Warnings produced while running (bad RHS calls, max elaborations).
@@ -275,6 +277,7 @@ impl Agent {
             output_link: known.nil,
             changes: Vec::new(),
             goal_depth_exceeded: false,
+            justified_by: HashMap::new(),
             cycles: 0,
             warnings: Vec::new(),
         };
@@ -507,6 +510,30 @@ impl Agent {
             for w in removes.into_iter().rev() {
                 let Some(wme) = self.wm.get(w) else { continue };
                 let tt = wme.timetag;
+                if let Some(deps) = self.justified_by.remove(&tt) {
+                    for pid in deps {
+                        let live = self.prefs[pid.0 as usize].as_ref().is_some_and(|p| {
+                            p.justification.as_ref().is_some_and(|j| j.contains(&tt))
+                        });
+                        if live {
+                            if self.pref(pid).in_tm {
+                                self.remove_pref_from_tm(pid);
+                            }
+                            if self
+                                .pref(pid)
+                                .inst
+                                .is_none_or(|i| !self.insts.contains_key(&i.0))
+                            {
+                                self.free_pref(pid);
+                            } else {
+                                self.prefs[pid.0 as usize]
+                                    .as_mut()
+                                    .expect("live")
+                                    .justification = None;
+                            }
+                        }
+                    }
+                }
                 if let Some(g) = (1..self.goals.len()).find(|g| self.goals[*g].gds.contains(&tt)) {
                     invalid = Some(invalid.map_or(g, |x| x.min(g)));
                 }
@@ -533,6 +560,43 @@ impl Agent {
             }
         }
         self.stats.max_wm_size = self.stats.max_wm_size.max(self.wm.len());
+    }
+
+    /// The superstate WMEs (timetags) a token at goal `level` depends on: its own WMEs
+    /// above the level, and, through local WMEs, those of the instantiations that made them
+    /// (a justification, as Soar builds for results when it does not learn).
+    pub(super) fn backtrace(&self, token: &[WmeId], level: u32) -> Box<[u64]> {
+        let mut out = std::collections::BTreeSet::new();
+        let mut stack: Vec<WmeId> = token.to_vec();
+        let mut seen_insts = std::collections::HashSet::new();
+        let mut seen_wmes = std::collections::HashSet::new();
+        while let Some(w) = stack.pop() {
+            if !seen_wmes.insert(w) {
+                continue;
+            }
+            let Some(wme) = self.wm.get(w) else { continue };
+            let l = self.level_of(wme.id);
+            if l != 0 && l < level {
+                out.insert(wme.timetag);
+                continue;
+            }
+            let Some(&s) = self.slot_index.get(&(wme.id, wme.attr)) else {
+                continue;
+            };
+            for list in &self.slots[s].lists {
+                for p in list {
+                    let p = self.pref(*p);
+                    if p.value == wme.value
+                        && let Some(i) = p.inst
+                        && seen_insts.insert(i.0)
+                        && let Some(inst) = self.insts.get(&i.0)
+                    {
+                        stack.extend(inst.token.iter().copied());
+                    }
+                }
+            }
+        }
+        out.into_iter().collect()
     }
 
     /// Add to the GDS of the state at `level` the superstate WMEs that instantiation `key`
@@ -869,7 +933,18 @@ impl Agent {
                                 level,
                                 production: prod_idx,
                                 in_tm: false,
+                                justification: None,
                             });
+                            if level < p.level && !p.o {
+                                let j = self.backtrace(&p.token, p.level);
+                                for tt in j.iter() {
+                                    self.justified_by.entry(*tt).or_default().push(pid);
+                                }
+                                self.prefs[pid.0 as usize]
+                                    .as_mut()
+                                    .expect("live")
+                                    .justification = Some(j);
+                            }
                             made.push(pid);
                         }
                         Ok(None) => {}
@@ -973,7 +1048,7 @@ impl Agent {
             if p.inst != Some(InstId(key)) {
                 continue;
             }
-            if p.o_supported && p.in_tm {
+            if (p.o_supported || p.justification.is_some()) && p.in_tm {
                 self.prefs[pid.0 as usize].as_mut().expect("live").inst = None;
                 continue;
             }

@@ -14,7 +14,7 @@ pub enum Policy {
     Last,
     /// Probability proportional to numeric value (uniform when none is positive).
     Softmax,
-    /// With probability epsilon uniform, otherwise the highest value.
+    /// With probability epsilon uniform, otherwise the highest value (ties broken uniformly).
     EpsilonGreedy,
     /// Probability proportional to exp(value / temperature).
     Boltzmann,
@@ -76,14 +76,15 @@ pub fn choose(ex: &Exploration, values: &[f64], rng: &mut ChaCha8Rng) -> usize {
     let n = values.len();
     debug_assert!(n > 0);
     let uniform = |rng: &mut ChaCha8Rng| rng.random_range(0..n);
-    let greedy = || {
-        let mut best = 0;
-        for (i, v) in values.iter().enumerate() {
-            if *v > values[best] {
-                best = i;
-            }
+    // The highest value; Soar picks uniformly among candidates tied for it.
+    let greedy = |rng: &mut ChaCha8Rng| {
+        let top = values.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let tied: Vec<usize> = (0..n).filter(|i| values[*i] == top).collect();
+        if tied.len() == 1 {
+            tied[0]
+        } else {
+            tied[rng.random_range(0..tied.len())]
         }
-        best
     };
     match ex.policy {
         Policy::First => 0,
@@ -93,7 +94,7 @@ pub fn choose(ex: &Exploration, values: &[f64], rng: &mut ChaCha8Rng) -> usize {
             if rng.random::<f64>() < ex.epsilon {
                 uniform(rng)
             } else {
-                greedy()
+                greedy(rng)
             }
         }
         Policy::Softmax => {

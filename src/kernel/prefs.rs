@@ -39,6 +39,9 @@ pub struct Pref {
     pub production: usize,
     /// Whether it is in preference memory.
     pub in_tm: bool,
+    /// For an i-supported result: the timetags of the superstate WMEs it was derived from
+    /// (its justification). It stays while they all do, independent of the substate.
+    pub justification: Option<Box<[u64]>>,
 }
 
 /// All preferences and WMEs for one `(id ^attr)`.

@@ -124,7 +124,12 @@ impl Lowering<'_> {
             ast::GoalTest::None => {}
         }
         if c.attrs.is_empty() {
-            out.push(Cond::Pos(Pattern { id, attr: vec![], value: vec![], acceptable: false }));
+            out.push(Cond::Pos(Pattern {
+                id,
+                attr: vec![],
+                value: vec![],
+                acceptable: false,
+            }));
             return;
         }
         for a in &c.attrs {
@@ -146,7 +151,10 @@ impl Lowering<'_> {
             let values: Vec<(Vec<Test>, bool)> = if a.values.is_empty() {
                 vec![(vec![], false)]
             } else {
-                a.values.iter().map(|v| (self.tests(&v.test), v.acceptable)).collect()
+                a.values
+                    .iter()
+                    .map(|v| (self.tests(&v.test), v.acceptable))
+                    .collect()
             };
             if a.negated {
                 for (value, acceptable) in values {
@@ -206,7 +214,11 @@ fn negate(mut conds: Vec<Cond>) -> Cond {
 
 /// Lower a production's conditions.
 pub fn compile_lhs(p: &ast::Production, syms: &mut Symbols) -> Result<CompiledLhs, CompileError> {
-    let mut l = Lowering { syms, vars: HashMap::new(), names: Vec::new() };
+    let mut l = Lowering {
+        syms,
+        vars: HashMap::new(),
+        names: Vec::new(),
+    };
     let mut conds = Vec::new();
     l.conditions(&p.conditions, &mut conds);
     let rule = Rule {
@@ -216,7 +228,10 @@ pub fn compile_lhs(p: &ast::Production, syms: &mut Symbols) -> Result<CompiledLh
         var_names: l.names,
     };
     if rule.positives().next().is_none() {
-        return Err(CompileError::NoPositive { name: p.name.clone(), span: p.span });
+        return Err(CompileError::NoPositive {
+            name: p.name.clone(),
+            span: p.span,
+        });
     }
     check_scopes(&rule, p.span)?;
     Ok(CompiledLhs { rule, vars: l.vars })

@@ -81,7 +81,11 @@ pub struct Ctx<'a> {
 impl<'a> Ctx<'a> {
     /// A view of working memory.
     pub fn new(wm: &'a WorkingMemory, syms: &'a Symbols) -> Ctx<'a> {
-        Ctx { wm, syms, hide: None }
+        Ctx {
+            wm,
+            syms,
+            hide: None,
+        }
     }
 }
 

@@ -135,7 +135,12 @@ impl Symbols {
         let slot = (letter as u8 - b'A') as usize;
         self.counters[slot] += 1;
         let i = self.ids.len() as u32;
-        self.ids.push(IdInfo { letter, number: self.counters[slot], goal: false, impasse: false });
+        self.ids.push(IdInfo {
+            letter,
+            number: self.counters[slot],
+            goal: false,
+            impasse: false,
+        });
         Symbol::Id(i)
     }
 
@@ -175,7 +180,10 @@ impl Symbols {
 
     /// A printable view of a symbol (`S1`, `foo`, `|with space|`, `3`, `1.5`).
     pub fn display(&self, s: Symbol) -> SymbolDisplay<'_> {
-        SymbolDisplay { table: self, sym: s }
+        SymbolDisplay {
+            table: self,
+            sym: s,
+        }
     }
 
     /// The symbol as plain text, strings without quoting (what `(write)` prints).
@@ -207,7 +215,11 @@ impl fmt::Display for SymbolDisplay<'_> {
             }
             Symbol::Str(i) => {
                 let t = self.table.text(i);
-                if needs_bars(t) { write!(f, "|{t}|") } else { f.write_str(t) }
+                if needs_bars(t) {
+                    write!(f, "|{t}|")
+                } else {
+                    f.write_str(t)
+                }
             }
             Symbol::Int(i) => write!(f, "{i}"),
             Symbol::Float(x) => write!(f, "{}", format_float(x.get())),
@@ -231,7 +243,9 @@ pub fn needs_bars(t: &str) -> bool {
     if t.is_empty() {
         return true;
     }
-    let plain = t.chars().all(|c| c.is_ascii_alphanumeric() || "-_*$%&=<>?!/@:.+".contains(c));
+    let plain = t
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || "-_*$%&=<>?!/@:.+".contains(c));
     if !plain {
         return true;
     }
@@ -239,7 +253,9 @@ pub fn needs_bars(t: &str) -> bool {
     // Would read as a number, a variable, or an identifier.
     t.parse::<f64>().is_ok()
         || (first == b'<' && t.ends_with('>'))
-        || (first.is_ascii_alphabetic() && t.len() > 1 && t[1..].bytes().all(|b| b.is_ascii_digit()))
+        || (first.is_ascii_alphabetic()
+            && t.len() > 1
+            && t[1..].bytes().all(|b| b.is_ascii_digit()))
 }
 
 /// Soar's relational comparison: numbers compare numerically across int and float, strings

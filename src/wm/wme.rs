@@ -34,13 +34,22 @@ pub struct WorkingMemory {
 impl WorkingMemory {
     /// An empty working memory; the first WME gets timetag 1.
     pub fn new() -> WorkingMemory {
-        WorkingMemory { next_timetag: 1, ..Default::default() }
+        WorkingMemory {
+            next_timetag: 1,
+            ..Default::default()
+        }
     }
 
     /// Add a WME and return its index. Working memory does not check for duplicates:
     /// that is the kernel's business (Soar merges equal preferences into one WME).
     pub fn add(&mut self, id: Symbol, attr: Symbol, value: Symbol, acceptable: bool) -> WmeId {
-        let wme = Wme { id, attr, value, acceptable, timetag: self.next_timetag };
+        let wme = Wme {
+            id,
+            attr,
+            value,
+            acceptable,
+            timetag: self.next_timetag,
+        };
         self.next_timetag += 1;
         self.live += 1;
         match self.free.pop() {
@@ -86,7 +95,10 @@ impl WorkingMemory {
 
     /// All live WMEs with their indices, in arena order.
     pub fn iter(&self) -> impl Iterator<Item = (WmeId, &Wme)> {
-        self.slots.iter().enumerate().filter_map(|(i, s)| s.as_ref().map(|w| (WmeId(i as u32), w)))
+        self.slots
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| s.as_ref().map(|w| (WmeId(i as u32), w)))
     }
 
     /// The timetag the next WME will get.
