@@ -2,6 +2,7 @@
 //! own file and is a call into the library; this file only parses arguments and maps errors to
 //! exit codes (0 success, 1 runtime failure, 2 bad usage or input).
 
+pub mod bench;
 pub mod check;
 pub mod conformance;
 pub mod hrta;
@@ -30,6 +31,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Run real Soar agents against an expectations file and print a table.
     Conformance(conformance::ConformanceArgs),
+    /// Measure the benchmark workloads and print medians.
+    Bench(bench::BenchArgs),
     /// Check rule files: parse, follow `source`, expand `gp`, make Soar's pre-load checks.
     Check(check::CheckArgs),
     /// Human-robot workplaces: simulate a cycle, optimize the task allocation.
@@ -59,6 +62,7 @@ pub fn main() -> ExitCode {
         }
         Command::Check(args) => check::run(&args),
         Command::Run(args) => run::run(&args),
+        Command::Bench(args) => bench::run(&args),
         Command::Conformance(args) => conformance::run(&args),
         Command::Hrta { command } => hrta::run(command),
         Command::Graph(args) => graph::run(&args),

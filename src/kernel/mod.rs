@@ -10,6 +10,7 @@
 //! The kernel knows nothing of assembly: that knowledge lives in rule files.
 
 mod agent;
+pub mod bench;
 mod cycle;
 pub mod exploration;
 pub mod load;
