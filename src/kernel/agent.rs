@@ -13,12 +13,12 @@ use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, non_context_values};
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
 use crate::lang::ast;
+use crate::rete::store::FxMap;
 use crate::rete::{Ctx, MatchChange, Matcher, RuleId, Token, bindings};
 use crate::trace::{Event, Tracer};
 use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
-use std::collections::HashMap;
 use std::time::Duration;
 
 /// The phases of a decision cycle.
@@ -187,17 +187,17 @@ pub struct Agent {
     pub(super) matcher: Box<dyn Matcher>,
     /// Loaded productions (excised ones are `None`).
     pub(super) prods: Vec<Option<Production>>,
-    pub(super) by_rule: HashMap<RuleId, usize>,
-    pub(super) by_name: HashMap<String, usize>,
-    pub(super) insts: HashMap<u64, Inst>,
-    pub(super) inst_by_token: HashMap<(RuleId, Box<[u64]>), u64>,
+    pub(super) by_rule: FxMap<RuleId, usize>,
+    pub(super) by_name: FxMap<String, usize>,
+    pub(super) insts: FxMap<u64, Inst>,
+    pub(super) inst_by_token: FxMap<(RuleId, Box<[u64]>), u64>,
     pub(super) next_inst: u64,
     pub(super) pending: Vec<Pending>,
     pub(super) retractions: Vec<(u64, u32)>,
     pub(super) prefs: Vec<Option<Pref>>,
     pub(super) free_prefs: Vec<u32>,
     pub(super) slots: Vec<Slot>,
-    pub(super) slot_index: HashMap<(Symbol, Symbol), usize>,
+    pub(super) slot_index: FxMap<(Symbol, Symbol), usize>,
     pub(super) changed_slots: Vec<usize>,
     pub(super) goals: Vec<Goal>,
     pub(super) id_level: Vec<u32>,
@@ -225,7 +225,7 @@ pub struct Agent {
     /// The goal stack outgrew `max-goal-depth`.
     pub(super) goal_depth_exceeded: bool,
     /// Justified results by the timetags of the WMEs they depend on.
-    pub(super) justified_by: HashMap<u64, Vec<PrefId>>,
+    pub(super) justified_by: FxMap<u64, Vec<PrefId>>,
     /// Whole decision cycles completed (through the output phase).
     pub(super) cycles: u64,
     /// Warnings produced while running (bad RHS calls, max elaborations).
@@ -247,17 +247,17 @@ impl Agent {
             wm: WorkingMemory::new(),
             matcher,
             prods: Vec::new(),
-            by_rule: HashMap::new(),
-            by_name: HashMap::new(),
-            insts: HashMap::new(),
-            inst_by_token: HashMap::new(),
+            by_rule: FxMap::default(),
+            by_name: FxMap::default(),
+            insts: FxMap::default(),
+            inst_by_token: FxMap::default(),
             next_inst: 1,
             pending: Vec::new(),
             retractions: Vec::new(),
             prefs: Vec::new(),
             free_prefs: Vec::new(),
             slots: Vec::new(),
-            slot_index: HashMap::new(),
+            slot_index: FxMap::default(),
             changed_slots: Vec::new(),
             goals: Vec::new(),
             id_level: Vec::new(),
@@ -277,7 +277,7 @@ impl Agent {
             output_link: known.nil,
             changes: Vec::new(),
             goal_depth_exceeded: false,
-            justified_by: HashMap::new(),
+            justified_by: FxMap::default(),
             cycles: 0,
             warnings: Vec::new(),
         };

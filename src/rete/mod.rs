@@ -28,7 +28,7 @@ mod order;
 mod pnode;
 mod remove;
 mod stats;
-mod store;
+pub(crate) mod store;
 mod token;
 
 pub use cond::{Cond, Operand, Pattern, Rel, Rule, Test, Var};
