@@ -23,11 +23,18 @@
 //! assert!(gripper_can_place(&n, &placed, product.find("c2").unwrap()));
 //! ```
 
+pub mod assemble;
+pub mod buffer;
+pub mod conveyor;
+pub mod env;
 pub mod file;
 mod generators;
 pub mod ldraw;
+pub mod levels;
+pub mod motion;
 mod neighbours;
 mod product;
+pub mod report;
 
 pub use generators::{MAX_MODEL_SIZE, ModelNameError, ModelSpec, ModelType, study_models};
 pub use neighbours::{

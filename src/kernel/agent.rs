@@ -877,7 +877,11 @@ impl Agent {
         let Some(inst) = self.insts.remove(&key) else {
             return;
         };
-        self.inst_by_token.remove(&(inst.rule, inst.token.clone()));
+        // WME ids are reused: a newer instantiation may own this (rule, token) key by now.
+        let tk = (inst.rule, inst.token.clone());
+        if self.inst_by_token.get(&tk) == Some(&key) {
+            self.inst_by_token.remove(&tk);
+        }
         if self.tracer.wants(3)
             && let Some(p) = self.prods[inst.prod].as_ref()
         {
