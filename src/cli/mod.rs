@@ -25,7 +25,7 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Print the version and the built-in knowledge levels.
+    /// Print the version.
     Version,
     /// Run a Soar agent: load rule files, run decision cycles, print the trace and stats.
     Run(run::RunArgs),
