@@ -87,6 +87,16 @@ pub fn assemble(
     levels: &Levels,
     opts: &AssembleOptions,
 ) -> Result<(AssemblyReport, String), AssembleError> {
+    assemble_with(product, levels, opts, None)
+}
+
+/// [`assemble`], also writing the JSON Lines trace to `trace_json` when given.
+pub fn assemble_with(
+    product: &Product,
+    levels: &Levels,
+    opts: &AssembleOptions,
+    trace_json: Option<std::fs::File>,
+) -> Result<(AssemblyReport, String), AssembleError> {
     let mut agent = if std::env::var_os("COGNICELL_NAIVE").is_some() {
         Agent::with_matcher(Box::new(crate::rete::naive::NaiveMatcher::new()), opts.seed)
     } else {
@@ -97,6 +107,9 @@ pub fn assemble(
     if opts.capture {
         agent.tracer.capture();
     }
+    if let Some(f) = trace_json {
+        agent.tracer.json_to(Box::new(std::io::BufWriter::new(f)));
+    }
     load_levels(&mut agent, levels, &opts.levels)?;
     let mut cell_cfg = opts.cell.clone();
     cell_cfg.gripper_rule = opts
@@ -104,6 +117,7 @@ pub fn assemble(
         .unwrap_or_else(|| levels.gripper_rule(&opts.levels));
     let mut env = CellEnv::new(product.clone(), cell_cfg);
     let stop = agent.run_in(&mut env, Some(opts.max_decisions));
+    agent.tracer.flush();
     let trace = if opts.capture {
         agent.tracer.take_captured()
     } else {
@@ -118,6 +132,7 @@ pub fn assemble(
         },
         feed: opts.cell.feed,
         seed: opts.seed,
+        components: product.len(),
         complete: env.complete(),
         stop: stop_name(stop).into(),
         refused: 0,

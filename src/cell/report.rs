@@ -17,6 +17,8 @@ pub struct AssemblyReport {
     pub feed: usize,
     /// The seed.
     pub seed: u64,
+    /// Components in the product.
+    pub components: usize,
     /// Whether every component was placed.
     pub complete: bool,
     /// Why the agent stopped (`environment-done`, `decision-limit`, ...).
@@ -120,7 +122,7 @@ impl AssemblyReport {
             "complete: {} ({} of {} steps), stop: {}",
             if self.complete { "yes" } else { "no" },
             self.steps.len(),
-            self.steps.len() + usize::from(!self.complete),
+            self.components,
             self.stop
         );
         let _ = writeln!(

@@ -2,6 +2,7 @@
 //! own file and is a call into the library; this file only parses arguments and maps errors to
 //! exit codes (0 success, 1 runtime failure, 2 bad usage or input).
 
+pub mod assemble;
 pub mod check;
 pub mod hrta;
 pub mod run;
@@ -37,6 +38,12 @@ pub enum Command {
     },
     /// Draw a product's assembly state graph (DOT or SVG), or count it (`graph stats`).
     Graph(Box<graph::GraphArgs>),
+    /// Assemble a product in the cell under rule control, with chosen knowledge levels.
+    Assemble(Box<assemble::AssembleArgs>),
+    /// Assemble one product under several level sets and compare them side by side.
+    Compare(Box<assemble::CompareArgs>),
+    /// Assemble plane-8 with basic, adjacency and gripper knowledge and print a summary.
+    Demo,
 }
 
 /// Parse the process arguments, run the command and return its exit code.
@@ -58,5 +65,8 @@ pub fn main() -> ExitCode {
         Command::Run(args) => run::run(&args),
         Command::Hrta { command } => hrta::run(command),
         Command::Graph(args) => graph::run(&args),
+        Command::Assemble(args) => assemble::run(&args),
+        Command::Compare(args) => assemble::compare(&args),
+        Command::Demo => assemble::demo(),
     }
 }
