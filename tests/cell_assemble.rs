@@ -170,3 +170,15 @@ fn unknown_level_is_a_clear_error() {
         "{e}"
     );
 }
+
+#[test]
+fn bench_workloads_run_and_report_positive_times() {
+    let (per, total) = cognicell::cell::bench::plane_24(4, 1);
+    assert!(per > 0.0 && total >= per);
+    let rows = cognicell::cell::bench::run();
+    assert_eq!(rows.len(), 12);
+    for (name, secs, unit) in rows {
+        assert!(secs > 0.0);
+        println!("{name}: {:.3} ms ({unit})", secs * 1e3);
+    }
+}

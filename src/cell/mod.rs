@@ -24,6 +24,7 @@
 //! ```
 
 pub mod assemble;
+pub mod bench;
 pub mod buffer;
 pub mod conveyor;
 pub mod env;
