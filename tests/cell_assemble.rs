@@ -182,3 +182,22 @@ fn bench_workloads_run_and_report_positive_times() {
         println!("{name}: {:.3} ms ({unit})", secs * 1e3);
     }
 }
+
+/// Level 2: every robot build runs as REACH, GRASP, MOVE, POSITION, RELEASE in the build
+/// operator's no-change substate; the human's steps stay one command each.
+#[test]
+fn mtm_level_runs_each_robot_build_as_five_motions() {
+    let lv = Levels::embedded();
+    for m in ["plane-8", "slab-8", "tower-4"] {
+        let levels = ["basic", "adjacency", "gripper", "mtm"];
+        let (r, _) = assemble(&model(m), &lv, &opts(&levels, Supply::Stochastic, 2, 5)).unwrap();
+        assert!(r.complete, "{}", r.text());
+        assert_eq!(r.refused, 0, "{:?}", r.refusals);
+        let robot = r.steps.len() - r.manual_steps;
+        assert_eq!(
+            r.commands,
+            5 * robot + r.manual_steps + r.rotations as usize,
+            "{m}"
+        );
+    }
+}

@@ -69,7 +69,8 @@ impl AssemblyReport {
                 .iter()
                 .filter(|s| s.by == a)
                 .map(|s| s.seconds)
-                .sum()
+                .sum::<f64>()
+                + 0.0
         };
         self.robot_mtm_seconds = sum(Actor::Robot);
         self.human_mtm_seconds = sum(Actor::Human);
