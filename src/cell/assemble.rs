@@ -97,11 +97,7 @@ pub fn assemble_with(
     opts: &AssembleOptions,
     trace_json: Option<std::fs::File>,
 ) -> Result<(AssemblyReport, String), AssembleError> {
-    let mut agent = if std::env::var_os("COGNICELL_NAIVE").is_some() {
-        Agent::with_matcher(Box::new(crate::rete::naive::NaiveMatcher::new()), opts.seed)
-    } else {
-        Agent::new(opts.seed)
-    };
+    let mut agent = Agent::new(opts.seed);
     agent.settings.exploration.policy = Policy::Softmax;
     agent.tracer.watch = opts.watch;
     if opts.capture {
