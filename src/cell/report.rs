@@ -17,6 +17,8 @@ pub struct AssemblyReport {
     pub feed: usize,
     /// The seed.
     pub seed: u64,
+    /// Components in the product.
+    pub components: usize,
     /// Whether every component was placed.
     pub complete: bool,
     /// Why the agent stopped (`environment-done`, `decision-limit`, ...).
@@ -67,7 +69,8 @@ impl AssemblyReport {
                 .iter()
                 .filter(|s| s.by == a)
                 .map(|s| s.seconds)
-                .sum()
+                .sum::<f64>()
+                + 0.0
         };
         self.robot_mtm_seconds = sum(Actor::Robot);
         self.human_mtm_seconds = sum(Actor::Human);
@@ -120,7 +123,7 @@ impl AssemblyReport {
             "complete: {} ({} of {} steps), stop: {}",
             if self.complete { "yes" } else { "no" },
             self.steps.len(),
-            self.steps.len() + usize::from(!self.complete),
+            self.components,
             self.stop
         );
         let _ = writeln!(

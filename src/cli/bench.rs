@@ -1,5 +1,5 @@
 //! `cognicell bench [AREA...]`: the benchmark workloads of each part, medians printed as a
-//! table (release builds only give meaningful figures). Areas: lang, rete, kernel, planner, hrta.
+//! table (release builds only give meaningful figures). Areas: lang, rete, kernel, cell, planner, hrta.
 
 use std::process::ExitCode;
 
@@ -7,13 +7,13 @@ use std::process::ExitCode;
 #[derive(clap::Args, Debug)]
 pub struct BenchArgs {
     /// Areas to measure (all when none is given).
-    #[arg(value_parser = ["lang", "rete", "kernel", "planner", "hrta"])]
+    #[arg(value_parser = ["lang", "rete", "kernel", "cell", "planner", "hrta"])]
     pub areas: Vec<String>,
 }
 
 /// Run `cognicell bench`.
 pub fn run(args: &BenchArgs) -> ExitCode {
-    let all = ["lang", "rete", "kernel", "planner", "hrta"];
+    let all = ["lang", "rete", "kernel", "cell", "planner", "hrta"];
     let areas: Vec<&str> = if args.areas.is_empty() {
         all.to_vec()
     } else {
@@ -29,6 +29,7 @@ pub fn run(args: &BenchArgs) -> ExitCode {
             "rete" => crate::rete::bench::run(),
             "kernel" => crate::kernel::bench::run(),
             "planner" => crate::planner::bench::run(),
+            "cell" => crate::cell::bench::run(),
             _ => crate::hrta::bench::run(),
         };
         for (name, v, note) in rows {
