@@ -128,3 +128,34 @@ fn golden_plane_4_trace() {
         .collect();
     insta::assert_snapshot!(text);
 }
+
+/// Golden: one small assembly at the MTM level — each build decomposed into REACH, GRASP,
+/// MOVE, POSITION and RELEASE operators in an operator no-change substate.
+#[test]
+fn golden_plane_4_mtm_trace() {
+    let out = cli()
+        .args([
+            "assemble",
+            "--model",
+            "plane-4",
+            "--levels",
+            "basic,mtm",
+            "--watch",
+            "1",
+            "--seed",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text: String = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| match l.find(", kernel ") {
+            Some(i) => format!("{}\n", &l[..i]),
+            None => format!("{l}\n"),
+        })
+        .collect();
+    assert_eq!(text.matches("(release)").count(), 4, "{text}");
+    insta::assert_snapshot!(text);
+}
