@@ -99,33 +99,34 @@ fn demo_prints_a_complete_assembly() {
     assert!(text.contains("complete: yes (8 of 8 steps)"), "{text}");
 }
 
-/// Golden: the decision trace and sequence of one small assembly (tower-4 is forced, plane-4
-/// with the gripper rule shows a manual step). Kernel time is left out (it varies).
-#[test]
-fn golden_plane_4_trace() {
-    let out = cli()
-        .args([
-            "assemble",
-            "--model",
-            "plane-4",
-            "--levels",
-            "basic,adjacency,gripper",
-            "--watch",
-            "1",
-            "--seed",
-            "2",
-        ])
-        .output()
-        .unwrap();
+/// The stdout of `cognicell assemble ARGS`, with the kernel time (which varies) left out.
+fn assemble_text(args: &[&str]) -> String {
+    let out = cli().arg("assemble").args(args).output().unwrap();
     assert!(out.status.success());
-    let text: String = String::from_utf8(out.stdout)
+    String::from_utf8(out.stdout)
         .unwrap()
         .lines()
         .map(|l| match l.find(", kernel ") {
             Some(i) => format!("{}\n", &l[..i]),
             None => format!("{l}\n"),
         })
-        .collect();
+        .collect()
+}
+
+/// Golden: the decision trace and sequence of one small assembly (plane-4 with the gripper
+/// rule shows a manual step).
+#[test]
+fn golden_plane_4_trace() {
+    let text = assemble_text(&[
+        "--model",
+        "plane-4",
+        "--levels",
+        "basic,adjacency,gripper",
+        "--watch",
+        "1",
+        "--seed",
+        "2",
+    ]);
     insta::assert_snapshot!(text);
 }
 
@@ -133,29 +134,16 @@ fn golden_plane_4_trace() {
 /// MOVE, POSITION and RELEASE operators in an operator no-change substate.
 #[test]
 fn golden_plane_4_mtm_trace() {
-    let out = cli()
-        .args([
-            "assemble",
-            "--model",
-            "plane-4",
-            "--levels",
-            "basic,mtm",
-            "--watch",
-            "1",
-            "--seed",
-            "2",
-        ])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let text: String = String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| match l.find(", kernel ") {
-            Some(i) => format!("{}\n", &l[..i]),
-            None => format!("{l}\n"),
-        })
-        .collect();
+    let text = assemble_text(&[
+        "--model",
+        "plane-4",
+        "--levels",
+        "basic,mtm",
+        "--watch",
+        "1",
+        "--seed",
+        "2",
+    ]);
     assert_eq!(text.matches("(release)").count(), 4, "{text}");
     insta::assert_snapshot!(text);
 }
