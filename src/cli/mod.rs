@@ -2,7 +2,10 @@
 //! own file and is a call into the library; this file only parses arguments and maps errors to
 //! exit codes (0 success, 1 runtime failure, 2 bad usage or input).
 
+pub mod assemble;
+pub mod bench;
 pub mod check;
+pub mod conformance;
 pub mod hrta;
 pub mod run;
 
@@ -23,10 +26,14 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Print the version and the built-in knowledge levels.
+    /// Print the version.
     Version,
     /// Run a Soar agent: load rule files, run decision cycles, print the trace and stats.
     Run(run::RunArgs),
+    /// Run real Soar agents against an expectations file and print a table.
+    Conformance(conformance::ConformanceArgs),
+    /// Measure the benchmark workloads and print medians.
+    Bench(bench::BenchArgs),
     /// Check rule files: parse, follow `source`, expand `gp`, make Soar's pre-load checks.
     Check(check::CheckArgs),
     /// Human-robot workplaces: simulate a cycle, optimize the task allocation.
@@ -37,6 +44,12 @@ pub enum Command {
     },
     /// Draw a product's assembly state graph (DOT or SVG), or count it (`graph stats`).
     Graph(Box<graph::GraphArgs>),
+    /// Assemble a product in the cell under rule control, with chosen knowledge levels.
+    Assemble(Box<assemble::AssembleArgs>),
+    /// Assemble one product under several level sets and compare them side by side.
+    Compare(Box<assemble::CompareArgs>),
+    /// Assemble plane-8 with basic, adjacency and gripper knowledge and print a summary.
+    Demo,
 }
 
 /// Parse the process arguments, run the command and return its exit code.
@@ -56,7 +69,12 @@ pub fn main() -> ExitCode {
         }
         Command::Check(args) => check::run(&args),
         Command::Run(args) => run::run(&args),
+        Command::Bench(args) => bench::run(&args),
+        Command::Conformance(args) => conformance::run(&args),
         Command::Hrta { command } => hrta::run(command),
         Command::Graph(args) => graph::run(&args),
+        Command::Assemble(args) => assemble::run(&args),
+        Command::Compare(args) => assemble::compare(&args),
+        Command::Demo => assemble::demo(),
     }
 }

@@ -13,12 +13,12 @@ use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, non_context_values};
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
 use crate::lang::ast;
+use crate::rete::store::FxMap;
 use crate::rete::{Ctx, MatchChange, Matcher, RuleId, Token, bindings};
 use crate::trace::{Event, Tracer};
 use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
 use rand::SeedableRng;
 use rand::rngs::ChaCha8Rng;
-use std::collections::HashMap;
 use std::time::Duration;
 
 /// The phases of a decision cycle.
@@ -187,17 +187,17 @@ pub struct Agent {
     pub(super) matcher: Box<dyn Matcher>,
     /// Loaded productions (excised ones are `None`).
     pub(super) prods: Vec<Option<Production>>,
-    pub(super) by_rule: HashMap<RuleId, usize>,
-    pub(super) by_name: HashMap<String, usize>,
-    pub(super) insts: HashMap<u64, Inst>,
-    pub(super) inst_by_token: HashMap<(RuleId, Box<[u64]>), u64>,
+    pub(super) by_rule: FxMap<RuleId, usize>,
+    pub(super) by_name: FxMap<String, usize>,
+    pub(super) insts: FxMap<u64, Inst>,
+    pub(super) inst_by_token: FxMap<(RuleId, Box<[u64]>), u64>,
     pub(super) next_inst: u64,
     pub(super) pending: Vec<Pending>,
     pub(super) retractions: Vec<(u64, u32)>,
     pub(super) prefs: Vec<Option<Pref>>,
     pub(super) free_prefs: Vec<u32>,
     pub(super) slots: Vec<Slot>,
-    pub(super) slot_index: HashMap<(Symbol, Symbol), usize>,
+    pub(super) slot_index: FxMap<(Symbol, Symbol), usize>,
     pub(super) changed_slots: Vec<usize>,
     pub(super) goals: Vec<Goal>,
     pub(super) id_level: Vec<u32>,
@@ -224,6 +224,8 @@ pub struct Agent {
     pub(super) changes: Vec<MatchChange>,
     /// The goal stack outgrew `max-goal-depth`.
     pub(super) goal_depth_exceeded: bool,
+    /// Justified results by the timetags of the WMEs they depend on.
+    pub(super) justified_by: FxMap<u64, Vec<PrefId>>,
     /// Whole decision cycles completed (through the output phase).
     pub(super) cycles: u64,
     /// Warnings produced while running (bad RHS calls, max elaborations).
@@ -245,17 +247,17 @@ impl Agent {
             wm: WorkingMemory::new(),
             matcher,
             prods: Vec::new(),
-            by_rule: HashMap::new(),
-            by_name: HashMap::new(),
-            insts: HashMap::new(),
-            inst_by_token: HashMap::new(),
+            by_rule: FxMap::default(),
+            by_name: FxMap::default(),
+            insts: FxMap::default(),
+            inst_by_token: FxMap::default(),
             next_inst: 1,
             pending: Vec::new(),
             retractions: Vec::new(),
             prefs: Vec::new(),
             free_prefs: Vec::new(),
             slots: Vec::new(),
-            slot_index: HashMap::new(),
+            slot_index: FxMap::default(),
             changed_slots: Vec::new(),
             goals: Vec::new(),
             id_level: Vec::new(),
@@ -275,6 +277,7 @@ impl Agent {
             output_link: known.nil,
             changes: Vec::new(),
             goal_depth_exceeded: false,
+            justified_by: FxMap::default(),
             cycles: 0,
             warnings: Vec::new(),
         };
@@ -507,11 +510,39 @@ impl Agent {
             for w in removes.into_iter().rev() {
                 let Some(wme) = self.wm.get(w) else { continue };
                 let tt = wme.timetag;
+                if let Some(deps) = self.justified_by.remove(&tt) {
+                    for pid in deps {
+                        let live = self.prefs[pid.0 as usize].as_ref().is_some_and(|p| {
+                            p.justification.as_ref().is_some_and(|j| j.contains(&tt))
+                        });
+                        if live {
+                            if self.pref(pid).in_tm {
+                                self.remove_pref_from_tm(pid);
+                            }
+                            if self
+                                .pref(pid)
+                                .inst
+                                .is_none_or(|i| !self.insts.contains_key(&i.0))
+                            {
+                                self.free_pref(pid);
+                            } else {
+                                self.prefs[pid.0 as usize]
+                                    .as_mut()
+                                    .expect("live")
+                                    .justification = None;
+                            }
+                        }
+                    }
+                }
                 if let Some(g) = (1..self.goals.len()).find(|g| self.goals[*g].gds.contains(&tt)) {
                     invalid = Some(invalid.map_or(g, |x| x.min(g)));
                 }
                 if self.tracer.wants(4) {
-                    let e = Event::Wme { add: false, timetag: tt, text: self.wme_text(w) };
+                    let e = Event::Wme {
+                        add: false,
+                        timetag: tt,
+                        text: self.wme_text(w),
+                    };
                     self.tracer.emit(&e);
                 }
                 let ctx = Ctx::new(&self.wm, &self.syms);
@@ -531,6 +562,43 @@ impl Agent {
         self.stats.max_wm_size = self.stats.max_wm_size.max(self.wm.len());
     }
 
+    /// The superstate WMEs (timetags) a token at goal `level` depends on: its own WMEs
+    /// above the level, and, through local WMEs, those of the instantiations that made them
+    /// (a justification, as Soar builds for results when it does not learn).
+    pub(super) fn backtrace(&self, token: &[WmeId], level: u32) -> Box<[u64]> {
+        let mut out = std::collections::BTreeSet::new();
+        let mut stack: Vec<WmeId> = token.to_vec();
+        let mut seen_insts = std::collections::HashSet::new();
+        let mut seen_wmes = std::collections::HashSet::new();
+        while let Some(w) = stack.pop() {
+            if !seen_wmes.insert(w) {
+                continue;
+            }
+            let Some(wme) = self.wm.get(w) else { continue };
+            let l = self.level_of(wme.id);
+            if l != 0 && l < level {
+                out.insert(wme.timetag);
+                continue;
+            }
+            let Some(&s) = self.slot_index.get(&(wme.id, wme.attr)) else {
+                continue;
+            };
+            for list in &self.slots[s].lists {
+                for p in list {
+                    let p = self.pref(*p);
+                    if p.value == wme.value
+                        && let Some(i) = p.inst
+                        && seen_insts.insert(i.0)
+                        && let Some(inst) = self.insts.get(&i.0)
+                    {
+                        stack.extend(inst.token.iter().copied());
+                    }
+                }
+            }
+        }
+        out.into_iter().collect()
+    }
+
     /// Add to the GDS of the state at `level` the superstate WMEs that instantiation `key`
     /// tested, following local i-supported WMEs back to what they were made from
     /// (Soar's `elaborate_gds`).
@@ -545,7 +613,9 @@ impl Agent {
             if !seen.insert(k) {
                 continue;
             }
-            let Some(inst) = self.insts.get(&k) else { continue };
+            let Some(inst) = self.insts.get(&k) else {
+                continue;
+            };
             for w in inst.token.iter() {
                 let Some(wme) = self.wm.get(*w) else { continue };
                 let l = self.level_of(wme.id);
@@ -847,7 +917,11 @@ impl Agent {
                             // A preference on a superstate's structure is a result: it
                             // belongs to the superstate's level and outlives the substate.
                             let id_level = self.level_of(idv);
-                            let level = if id_level != 0 && id_level < p.level { id_level } else { p.level };
+                            let level = if id_level != 0 && id_level < p.level {
+                                id_level
+                            } else {
+                                p.level
+                            };
                             let pid = self.alloc_pref(Pref {
                                 ty,
                                 id: idv,
@@ -859,7 +933,18 @@ impl Agent {
                                 level,
                                 production: prod_idx,
                                 in_tm: false,
+                                justification: None,
                             });
+                            if level < p.level && !p.o {
+                                let j = self.backtrace(&p.token, p.level);
+                                for tt in j.iter() {
+                                    self.justified_by.entry(*tt).or_default().push(pid);
+                                }
+                                self.prefs[pid.0 as usize]
+                                    .as_mut()
+                                    .expect("live")
+                                    .justification = Some(j);
+                            }
                             made.push(pid);
                         }
                         Ok(None) => {}
@@ -963,7 +1048,7 @@ impl Agent {
             if p.inst != Some(InstId(key)) {
                 continue;
             }
-            if p.o_supported && p.in_tm {
+            if (p.o_supported || p.justification.is_some()) && p.in_tm {
                 self.prefs[pid.0 as usize].as_mut().expect("live").inst = None;
                 continue;
             }

@@ -28,7 +28,7 @@ mod order;
 mod pnode;
 mod remove;
 mod stats;
-mod store;
+pub(crate) mod store;
 mod token;
 
 pub use cond::{Cond, Operand, Pattern, Rel, Rule, Test, Var};
@@ -81,7 +81,11 @@ pub struct Ctx<'a> {
 impl<'a> Ctx<'a> {
     /// A view of working memory.
     pub fn new(wm: &'a WorkingMemory, syms: &'a Symbols) -> Ctx<'a> {
-        Ctx { wm, syms, hide: None }
+        Ctx {
+            wm,
+            syms,
+            hide: None,
+        }
     }
 }
 
