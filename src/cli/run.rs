@@ -47,6 +47,10 @@ pub struct RunArgs {
     /// Do not print the stats block.
     #[arg(long)]
     pub no_stats: bool,
+    /// After the run, print how the matcher holds these productions (Soar's `print
+    /// --internal`: join order, live and total tokens per node); `all` prints every one.
+    #[arg(long, value_name = "NAME")]
+    pub print_internal: Vec<String>,
 }
 
 /// Run `cognicell run`.
@@ -136,6 +140,28 @@ pub fn run(args: &RunArgs) -> ExitCode {
             s.max_wm_size
         );
         let _ = writeln!(out, "kernel time {:.3} s", s.kernel_time.as_secs_f64());
+    }
+    if !args.print_internal.is_empty() {
+        let names: Vec<String> = if args.print_internal.iter().any(|n| n == "all") {
+            agent.productions().map(|p| p.name.clone()).collect()
+        } else {
+            args.print_internal.clone()
+        };
+        for n in &names {
+            match agent.describe(n) {
+                Some(d) => {
+                    let _ = writeln!(out, "{d}");
+                }
+                None if agent.production(n).is_none() => {
+                    let _ = out.flush();
+                    eprintln!("error: --print-internal: no production named {n}");
+                    return ExitCode::from(2);
+                }
+                None => {
+                    let _ = writeln!(out, "sp {{{n}}}: this matcher has no network to show");
+                }
+            }
+        }
     }
     let _ = out.flush();
     match reason {

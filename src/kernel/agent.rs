@@ -351,6 +351,13 @@ impl Agent {
         self.matcher.match_set(rule)
     }
 
+    /// How the matcher holds a production (Soar's `print --internal`): for the RETE, the
+    /// join order it chose and each node's live and total token counts.
+    pub fn describe(&self, name: &str) -> Option<String> {
+        let &i = self.by_name.get(name)?;
+        self.matcher.describe(self.rule_of(i), &self.syms)
+    }
+
     pub(super) fn rule_of(&self, prod: usize) -> RuleId {
         *self
             .by_rule
@@ -1220,16 +1227,21 @@ impl Agent {
                 .iter()
                 .map(|p| self.pref(*p).value)
                 .collect();
-            let existing = self.slots[s].wmes.clone();
-            for (v, w) in &existing {
-                if !wanted.contains(v) {
-                    self.slots[s].wmes.retain(|(x, _)| x != v);
-                    self.wm_remove(*w);
+            let wanted_set: std::collections::HashSet<Symbol> = wanted.iter().copied().collect();
+            let existing = std::mem::take(&mut self.slots[s].wmes);
+            let mut kept = Vec::with_capacity(existing.len());
+            for (v, w) in existing {
+                if wanted_set.contains(&v) {
+                    kept.push((v, w));
+                } else {
+                    self.wm_remove(w);
                 }
             }
+            let have: std::collections::HashSet<Symbol> = kept.iter().map(|(v, _)| *v).collect();
+            self.slots[s].wmes = kept;
             let (id, attr) = (self.slots[s].id, self.slots[s].attr);
             for v in wanted {
-                if !self.slots[s].wmes.iter().any(|(x, _)| *x == v) {
+                if !have.contains(&v) {
                     let w = self.wm_add(id, attr, v, false);
                     self.slots[s].wmes.insert(0, (v, w));
                     // An o-supported WME made in a substate: record what it depends on.

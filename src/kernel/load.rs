@@ -72,8 +72,12 @@ impl Agent {
         echoed: &mut Vec<String>,
     ) -> Result<(), String> {
         match d {
-            Directive::MultiAttributes { .. }
-            | Directive::Learn(_)
+            Directive::MultiAttributes { attr, n } => {
+                // A join-order hint: attribute `attr` has about `n` values per identifier.
+                let a = self.syms.str(attr);
+                self.matcher.set_multi_attribute(a, *n);
+            }
+            Directive::Learn(_)
             | Directive::Chunk(_)
             | Directive::OutputWarnings(_)
             | Directive::OutputAgentWrites(_)

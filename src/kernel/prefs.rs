@@ -298,18 +298,24 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
     }
 }
 
-/// Non-context slots: every acceptable value that is not rejected, in Soar's order.
+/// Non-context slots: every acceptable value that is not rejected, in Soar's order (the
+/// reverse of the acceptable list, each value once). Linear in the slot's preferences: a
+/// slot can hold thousands of them (CountTest).
 pub fn non_context_values(slot: &Slot, prefs: &[Option<Pref>]) -> Vec<PrefId> {
     let p = |id: &PrefId| prefs[id.0 as usize].as_ref().expect("live preference");
+    let rejected: std::collections::HashSet<Symbol> = slot
+        .of(PrefType::Reject)
+        .iter()
+        .map(|r| p(r).value)
+        .collect();
+    let mut seen = std::collections::HashSet::new();
     let mut out: Vec<PrefId> = Vec::new();
     for a in slot.of(PrefType::Acceptable) {
         let v = p(a).value;
-        if slot.of(PrefType::Reject).iter().any(|r| p(r).value == v) {
-            continue;
-        }
-        if !out.iter().any(|c| p(c).value == v) {
-            out.insert(0, *a);
+        if !rejected.contains(&v) && seen.insert(v) {
+            out.push(*a);
         }
     }
+    out.reverse();
     out
 }

@@ -1,5 +1,9 @@
 //! Right-hand-side functions: `write`, arithmetic, `concat`, `halt`, `succeeded`, ...
 //!
+//! Which functions exist, and their argument counts, is said once, in
+//! `lang::functions::KNOWN` (the checker rejects anything else before a production loads);
+//! this file implements exactly that list, which a test below holds it to.
+//!
 //! Every function takes evaluated arguments and returns a symbol or nothing; a bad
 //! argument is an error string the kernel reports as a warning, skipping the action (as
 //! Soar does), never a panic.
@@ -99,53 +103,6 @@ fn arith(name: &str, args: &[Symbol]) -> Result<Symbol, String> {
     };
     Ok(Symbol::float(r))
 }
-
-/// Whether `name` is a function this kernel implements.
-pub fn is_known(name: &str) -> bool {
-    KNOWN.contains(&name)
-}
-
-/// The functions this kernel implements.
-pub const KNOWN: &[&str] = &[
-    "write",
-    "crlf",
-    "halt",
-    "interrupt",
-    "succeeded",
-    "failed",
-    "+",
-    "-",
-    "*",
-    "/",
-    "div",
-    "mod",
-    "abs",
-    "int",
-    "float",
-    "string",
-    "concat",
-    "make-constant-symbol",
-    "timestamp",
-    "rand-int",
-    "rand-float",
-    "ifeq",
-    "strlen",
-    "trim",
-    "dont-learn",
-    "force-learn",
-    "dc",
-    "min",
-    "max",
-    "sqrt",
-    "sin",
-    "cos",
-    "atan2",
-    "capitalize-symbol",
-    "log",
-    "trace",
-    "exec",
-    "cmd",
-];
 
 /// Call function `name` on evaluated arguments.
 pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol>, String> {
@@ -291,7 +248,7 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
                 None => i64::MAX,
             };
             if hi < 0 {
-                Symbol::Int(-cx.rng.random_range(0..=-hi))
+                Symbol::Int(-cx.rng.random_range(0..=hi.saturating_neg()))
             } else {
                 Symbol::Int(cx.rng.random_range(0..=hi))
             }
@@ -320,4 +277,66 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
         _ => return Err(format!("unknown right-hand-side function ({name})")),
     };
     Ok(Some(r))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// Every function `lang` accepts is implemented here: called with plausible arguments,
+    /// none answers "unknown function".
+    #[test]
+    fn implements_every_function_lang_knows() {
+        let mut syms = Symbols::new();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let (mut out, mut halt, mut gensym) = (String::new(), None, 0);
+        for f in crate::lang::functions::KNOWN {
+            let n = f.max_args.unwrap_or(f.min_args.max(1)).max(f.min_args);
+            let args = vec![Symbol::Int(2); n];
+            let mut cx = FnCtx {
+                syms: &mut syms,
+                rng: &mut rng,
+                out: &mut out,
+                halt: &mut halt,
+                gensym: &mut gensym,
+                decisions: 1,
+            };
+            if let Err(e) = call(f.name, &args, &mut cx) {
+                assert!(!e.starts_with("unknown"), "{}: {e}", f.name);
+            }
+        }
+        assert_eq!(
+            call(
+                "no-such-fn",
+                &[],
+                &mut FnCtx {
+                    syms: &mut syms,
+                    rng: &mut rng,
+                    out: &mut out,
+                    halt: &mut halt,
+                    gensym: &mut gensym,
+                    decisions: 1,
+                }
+            ),
+            Err("unknown right-hand-side function (no-such-fn)".to_owned())
+        );
+    }
+
+    #[test]
+    fn rand_int_with_the_most_negative_bound_does_not_overflow() {
+        let mut syms = Symbols::new();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let (mut out, mut halt, mut gensym) = (String::new(), None, 0);
+        let mut cx = FnCtx {
+            syms: &mut syms,
+            rng: &mut rng,
+            out: &mut out,
+            halt: &mut halt,
+            gensym: &mut gensym,
+            decisions: 1,
+        };
+        let r = call("rand-int", &[Symbol::Int(i64::MIN)], &mut cx).unwrap();
+        assert!(matches!(r, Some(Symbol::Int(x)) if x <= 0));
+    }
 }

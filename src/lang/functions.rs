@@ -65,6 +65,15 @@ pub const KNOWN: &[Function] = &[
     f("exec", 1, None, Usage::Both),
     f("cmd", 1, None, Usage::Both),
     f("log", 1, None, Usage::Action),
+    f("trace", 0, None, Usage::Action),
+    f("dc", 0, Some(0), Usage::Value),
+    f("min", 1, None, Usage::Value),
+    f("max", 1, None, Usage::Value),
+    f("sqrt", 1, Some(1), Usage::Value),
+    f("sin", 1, Some(1), Usage::Value),
+    f("cos", 1, Some(1), Usage::Value),
+    f("atan2", 2, Some(2), Usage::Value),
+    f("capitalize-symbol", 1, Some(1), Usage::Value),
 ];
 
 /// The known function with this name, if any.

@@ -170,19 +170,74 @@ fn best_positive(
             .max()
             .unwrap_or(0)
     };
-    let mut best: Option<(usize, (f64, usize))> = None;
+    let mut best: Option<(usize, (f64, usize), f64)> = None;
+    let mut after = bound.to_vec();
     for (k, &i) in pos.iter().enumerate() {
         let Cond::Pos(p) = &conds[i] else { continue };
-        let key = (cost(p, bound, hints), recency(p));
+        let raw = cost(p, bound, hints);
+        let ahead = lookahead(conds, pos, p, raw, bound, hints, &mut after);
+        let key = (raw * ahead, recency(p));
         let better = match best {
             None => true,
-            Some((_, b)) => key.0 < b.0 || (key.0 == b.0 && key.1 > b.1),
+            Some((_, b, _)) => key.0 < b.0 || (key.0 == b.0 && key.1 > b.1),
         };
         if better {
-            best = Some((k, key));
+            best = Some((k, key, raw));
         }
     }
-    best.map(|(k, (c, _))| (k, c))
+    best.map(|(k, _, c)| (k, c))
+}
+
+/// One step of look-ahead for the greedy planner: how much the constant checks that
+/// pattern `p` (one of `conds`) makes possible will cut its matches. A pattern reaching an
+/// object whose `^name 11` is then tested is cheaper than its fan-out says; without this a
+/// declared multi-valued attribute (`multi-attributes disk 7`) can lead the planner into
+/// chains of unconstrained objects (Towers of Hanoi's success test: 2^k partial matches).
+/// A check counts only if it could not be had as cheaply now, on its own (a preference
+/// rule's `(<o2> ^name path-done)` is better found by name than through every proposed
+/// operator). `raw` is `p`'s own cost; `after` is scratch space the size of `bound`.
+fn lookahead(
+    conds: &[Cond],
+    pos: &[usize],
+    p: &Pattern,
+    raw: f64,
+    bound: &[bool],
+    hints: &Hints,
+    after: &mut [bool],
+) -> f64 {
+    let fresh: Vec<Var> = eq_vars(p).filter(|&v| !bound[v as usize]).collect();
+    if fresh.is_empty() {
+        return 1.0;
+    }
+    after.copy_from_slice(bound);
+    for &v in &fresh {
+        after[v as usize] = true;
+    }
+    let mut f: f64 = 1.0;
+    for &j in pos {
+        let Cond::Pos(q) = &conds[j] else { continue };
+        if std::ptr::eq(q, p) {
+            continue;
+        }
+        let reaches =
+            q.id.iter()
+                .any(|t| matches!(t, Test::Eq(Operand::Var(v)) if fresh.contains(v)));
+        let constant_value = q
+            .value
+            .iter()
+            .any(|t| matches!(t, Test::Eq(Operand::Const(_))));
+        let [id, attr, value] = q.fields().map(|fl| field_known(fl, after));
+        if reaches
+            && constant_value
+            && id != Known::Free
+            && attr != Known::Free
+            && value != Known::Free
+            && cost(q, bound, hints) >= raw
+        {
+            f *= 0.5;
+        }
+    }
+    f.max(0.25)
 }
 
 /// The order (indices into `conds`) in which to build the conditions of one level (the
@@ -391,6 +446,46 @@ mod tests {
         let at = |i| order.iter().position(|&x| x == i).expect("placed");
         // <h2> is reached from the state, not looked up through the peg.
         assert!(at(1) < at(5), "{order:?}");
+    }
+
+    /// Regression (Towers of Hanoi declares `multi-attributes disk 7` and `holds 8`): with
+    /// the declared fan-outs, each hold is still pinned by its disk's name before the next
+    /// hold is reached; otherwise the holds on the peg chain up unconstrained.
+    #[test]
+    fn r_declared_fan_out_still_pins_each_hold() {
+        let mut syms = Symbols::new();
+        let (holds, disk, on, name) = (
+            syms.str("holds"),
+            syms.str("disk"),
+            syms.str("on"),
+            syms.str("name"),
+        );
+        let c = |s| vec![Test::Eq(Operand::Const(s))];
+        let mut sid = v(0);
+        sid.push(Test::Goal);
+        let conds = vec![
+            Cond::Pos(pat(sid.clone(), c(holds), v(1))),
+            Cond::Pos(pat(sid, c(holds), v(2))),
+            Cond::Pos(pat(v(1), c(disk), v(3))),
+            Cond::Pos(pat(v(1), c(on), v(5))),
+            Cond::Pos(pat(v(2), c(disk), v(4))),
+            Cond::Pos(pat(v(2), c(on), v(5))),
+            Cond::Pos(pat(v(3), c(name), c(Symbol::Int(1)))),
+            Cond::Pos(pat(v(4), c(name), c(Symbol::Int(2)))),
+            Cond::Pos(pat(v(5), c(name), c(Symbol::Int(3)))),
+        ];
+        let mut h = hints(&conds);
+        h.multi.insert(disk, 7);
+        h.multi.insert(holds, 8);
+        let order = plan(&conds, &[false; 6], &h);
+        let at = |i| order.iter().position(|&x| x == i).expect("placed");
+        // Whichever hold comes first, its disk's name is tested before the other is reached.
+        let (first_name, second_reached) = if at(0) < at(1).min(at(4)) {
+            (at(6), at(1).min(at(5)))
+        } else {
+            (at(7), at(0).min(at(3)))
+        };
+        assert!(first_name < second_reached, "{order:?}");
     }
 
     #[test]
