@@ -13,7 +13,7 @@ use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, non_context_values};
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
 use crate::lang::ast;
-use crate::rete::store::FxMap;
+use crate::rete::store::{FxMap, FxSet};
 use crate::rete::{Ctx, MatchChange, Matcher, RuleId, Token, bindings};
 use crate::trace::{Event, Tracer};
 use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
@@ -199,6 +199,9 @@ pub struct Agent {
     pub(super) slots: Vec<Slot>,
     pub(super) slot_index: FxMap<(Symbol, Symbol), usize>,
     pub(super) changed_slots: Vec<usize>,
+    /// Slots emptied and unlinked from `slot_index`, for reuse: a slot exists only while it
+    /// holds preferences or WMEs (as in Soar), so memory stays flat over long runs.
+    pub(super) free_slots: Vec<usize>,
     pub(super) goals: Vec<Goal>,
     pub(super) id_level: Vec<u32>,
     pub(super) add_buffer: Vec<WmeId>,
@@ -259,6 +262,7 @@ impl Agent {
             slots: Vec::new(),
             slot_index: FxMap::default(),
             changed_slots: Vec::new(),
+            free_slots: Vec::new(),
             goals: Vec::new(),
             id_level: Vec::new(),
             add_buffer: Vec::new(),
@@ -1071,10 +1075,35 @@ impl Agent {
             return s;
         }
         let context = attr == self.known.operator && self.syms.is_goal(id);
-        self.slots.push(Slot::new(id, attr, context));
-        let s = self.slots.len() - 1;
+        let s = match self.free_slots.pop() {
+            Some(s) => {
+                self.slots[s].reuse(id, attr, context);
+                s
+            }
+            None => {
+                self.slots.push(Slot::new(id, attr, context));
+                self.slots.len() - 1
+            }
+        };
         self.slot_index.insert((id, attr), s);
         s
+    }
+
+    /// Unlink slot `s` if it holds nothing (and is not the operator slot of a live goal),
+    /// so that `slot_for` can reuse it.
+    pub(super) fn release_slot_if_empty(&mut self, s: usize) {
+        let slot = &self.slots[s];
+        if !slot.holds_nothing() || slot.queued {
+            return;
+        }
+        if slot.context && self.goals.iter().any(|g| g.slot == s) {
+            return;
+        }
+        let key = (slot.id, slot.attr);
+        if self.slot_index.get(&key) == Some(&s) {
+            self.slot_index.remove(&key);
+            self.free_slots.push(s);
+        }
     }
 
     pub(super) fn mark_changed(&mut self, s: usize) {
@@ -1216,7 +1245,7 @@ impl Agent {
 
     pub(super) fn decide_non_context_slots(&mut self) {
         let changed = std::mem::take(&mut self.changed_slots);
-        for s in changed.into_iter().rev() {
+        for &s in changed.iter().rev() {
             self.slots[s].queued = false;
             if self.slots[s].context {
                 self.sync_acceptable_wmes(s);
@@ -1227,36 +1256,75 @@ impl Agent {
                 .iter()
                 .map(|p| self.pref(*p).value)
                 .collect();
-            let wanted_set: std::collections::HashSet<Symbol> = wanted.iter().copied().collect();
+            // Membership by a hashed set only where the slot is large (CountTest's slots
+            // hold thousands of values); most slots hold one or two.
+            let big = wanted.len() > 16;
+            let wanted_set: FxSet<Symbol> = if big {
+                wanted.iter().copied().collect()
+            } else {
+                FxSet::default()
+            };
             let existing = std::mem::take(&mut self.slots[s].wmes);
-            let mut kept = Vec::with_capacity(existing.len());
+            let mut kept = Vec::with_capacity(existing.len().max(wanted.len()));
             for (v, w) in existing {
-                if wanted_set.contains(&v) {
+                let keep = if big {
+                    wanted_set.contains(&v)
+                } else {
+                    wanted.contains(&v)
+                };
+                if keep {
                     kept.push((v, w));
                 } else {
                     self.wm_remove(w);
                 }
             }
-            let have: std::collections::HashSet<Symbol> = kept.iter().map(|(v, _)| *v).collect();
-            self.slots[s].wmes = kept;
+            let have: FxSet<Symbol> = if kept.len() > 16 {
+                kept.iter().map(|(v, _)| *v).collect()
+            } else {
+                FxSet::default()
+            };
+            let had = kept.len();
             let (id, attr) = (self.slots[s].id, self.slots[s].attr);
+            let mut added: Vec<(Symbol, WmeId)> = Vec::new();
             for v in wanted {
-                if !have.contains(&v) {
-                    let w = self.wm_add(id, attr, v, false);
-                    self.slots[s].wmes.insert(0, (v, w));
-                    // An o-supported WME made in a substate: record what it depends on.
-                    let support: Vec<(u64, u32)> = self.slots[s]
-                        .of(PrefType::Acceptable)
-                        .iter()
-                        .map(|p| self.pref(*p))
-                        .filter(|p| p.value == v && p.o_supported && p.level > 1)
-                        .filter_map(|p| p.inst.map(|i| (i.0, p.level)))
-                        .collect();
-                    for (k, level) in support {
-                        self.elaborate_gds(k, level);
-                    }
+                let present = if had > 16 {
+                    have.contains(&v)
+                } else {
+                    kept[..had].iter().any(|(x, _)| *x == v)
+                };
+                if present {
+                    continue;
+                }
+                let w = self.wm_add(id, attr, v, false);
+                added.push((v, w));
+                // An o-supported WME made in a substate: record what it depends on.
+                let support: Vec<(u64, u32)> = self.slots[s]
+                    .of(PrefType::Acceptable)
+                    .iter()
+                    .map(|p| self.pref(*p))
+                    .filter(|p| p.value == v && p.o_supported && p.level > 1)
+                    .filter_map(|p| p.inst.map(|i| (i.0, p.level)))
+                    .collect();
+                for (k, level) in support {
+                    self.elaborate_gds(k, level);
                 }
             }
+            // New values go in front, the newest first, as Soar's slot lists are.
+            if added.is_empty() {
+                self.slots[s].wmes = kept;
+            } else {
+                added.reverse();
+                added.extend(kept);
+                self.slots[s].wmes = added;
+            }
+        }
+        for &s in &changed {
+            self.release_slot_if_empty(s);
+        }
+        if self.changed_slots.is_empty() {
+            let mut changed = changed;
+            changed.clear();
+            self.changed_slots = changed;
         }
     }
 

@@ -605,6 +605,13 @@ impl Agent {
     /// Run one phase; the input and output phases call `env`.
     pub fn step_phase_in(&mut self, env: &mut dyn crate::env::Environment) {
         let start = Instant::now();
+        self.phase_step(env);
+        self.stats.kernel_time += start.elapsed();
+    }
+
+    /// One phase, untimed (`run_in` times whole runs: reading the clock per phase cost
+    /// more than a short phase).
+    fn phase_step(&mut self, env: &mut dyn crate::env::Environment) {
         let p = self.phase;
         self.emit_phase(p);
         match p {
@@ -636,7 +643,6 @@ impl Agent {
                 self.phase = Phase::Input;
             }
         }
-        self.stats.kernel_time += start.elapsed();
     }
 
     /// Run whole decision cycles until a stop, or `n` decisions (stopping after the
@@ -648,6 +654,13 @@ impl Agent {
     /// Run decision cycles against an environment, until a stop, `n` decisions, or the
     /// environment says it is done (checked after each output phase).
     pub fn run_in(&mut self, env: &mut dyn crate::env::Environment, n: Option<u64>) -> StopReason {
+        let start = Instant::now();
+        let reason = self.run_loop(env, n);
+        self.stats.kernel_time += start.elapsed();
+        reason
+    }
+
+    fn run_loop(&mut self, env: &mut dyn crate::env::Environment, n: Option<u64>) -> StopReason {
         let mut decided = 0u64;
         let mut first = true;
         loop {
@@ -677,7 +690,7 @@ impl Agent {
                 decided += 1;
             }
             let was_output = self.phase == Phase::Output;
-            self.step_phase_in(env);
+            self.phase_step(env);
             if was_output && env.done() {
                 return StopReason::EnvironmentDone;
             }

@@ -85,6 +85,23 @@ impl Slot {
         self.lists.iter().all(|l| l.is_empty())
     }
 
+    /// Whether the slot holds neither preferences nor WMEs (it can be released).
+    pub fn holds_nothing(&self) -> bool {
+        self.is_empty() && self.wmes.is_empty() && self.acceptable_wmes.is_empty()
+    }
+
+    /// Make a released slot the empty slot of `(id ^attr)`, keeping its lists' storage.
+    pub fn reuse(&mut self, id: Symbol, attr: Symbol, context: bool) {
+        self.id = id;
+        self.attr = attr;
+        self.context = context;
+        self.lists.iter_mut().for_each(Vec::clear);
+        self.wmes.clear();
+        self.acceptable_wmes.clear();
+        self.changed = false;
+        self.queued = false;
+    }
+
     /// The preferences of one type.
     pub fn of(&self, t: PrefType) -> &[PrefId] {
         &self.lists[t.index()]
