@@ -97,7 +97,9 @@ pub struct IdInfo {
 pub struct Symbols {
     strings: Vec<String>,
     string_index: HashMap<String, u32>,
-    ids: Vec<IdInfo>,
+    /// Per identifier, packed into 8 bytes (an identifier is made per operator, so a long
+    /// run makes millions): number << 8 | letter index << 2 | impasse << 1 | goal.
+    ids: Vec<u64>,
     counters: [u64; 26],
 }
 
@@ -135,37 +137,38 @@ impl Symbols {
         let slot = (letter as u8 - b'A') as usize;
         self.counters[slot] += 1;
         let i = self.ids.len() as u32;
-        self.ids.push(IdInfo {
-            letter,
-            number: self.counters[slot],
-            goal: false,
-            impasse: false,
-        });
+        self.ids
+            .push((self.counters[slot] << 8) | ((slot as u64) << 2));
         Symbol::Id(i)
     }
 
     /// Information on an identifier.
-    pub fn id_info(&self, i: u32) -> &IdInfo {
-        &self.ids[i as usize]
+    pub fn id_info(&self, i: u32) -> IdInfo {
+        let x = self.ids[i as usize];
+        IdInfo {
+            letter: (b'A' + ((x >> 2) & 31) as u8) as char,
+            number: x >> 8,
+            goal: x & 1 != 0,
+            impasse: x & 2 != 0,
+        }
     }
 
     /// Mark an identifier as a goal (state) and/or impasse.
     pub fn mark(&mut self, id: Symbol, goal: bool, impasse: bool) {
         if let Symbol::Id(i) = id {
-            let info = &mut self.ids[i as usize];
-            info.goal = goal;
-            info.impasse = impasse;
+            let x = &mut self.ids[i as usize];
+            *x = (*x & !3) | u64::from(goal) | (u64::from(impasse) << 1);
         }
     }
 
     /// Whether `s` is a goal identifier.
     pub fn is_goal(&self, s: Symbol) -> bool {
-        matches!(s, Symbol::Id(i) if self.ids[i as usize].goal)
+        matches!(s, Symbol::Id(i) if self.ids[i as usize] & 1 != 0)
     }
 
     /// Whether `s` is an impasse identifier.
     pub fn is_impasse(&self, s: Symbol) -> bool {
-        matches!(s, Symbol::Id(i) if self.ids[i as usize].impasse)
+        matches!(s, Symbol::Id(i) if self.ids[i as usize] & 2 != 0)
     }
 
     /// Number of identifiers ever made.
