@@ -1,0 +1,68 @@
+//! Golden traces (insta) of real Soar agents at watch 1 (decisions) and watch 5
+//! (phases, firings, WME changes and preferences): any change to what the kernel decides,
+//! fires or prints shows up as a diff. The agents live in ../shared/soar-agents.
+
+use cognicell::kernel::Agent;
+use cognicell::lang::load::{LoadOptions, load_file};
+use std::path::{Path, PathBuf};
+
+fn shared(rel: &str) -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/soar-agents")
+        .join(rel);
+    if p.exists() {
+        Some(p)
+    } else {
+        eprintln!(
+            "skipped: {} is absent (the Soar agents live in ../shared/soar-agents)",
+            p.display()
+        );
+        None
+    }
+}
+
+/// The trace of `rel` at `watch`, run with seed 1 for at most `decisions`.
+fn trace(rel: &str, watch: u8, decisions: Option<u64>) -> Option<String> {
+    let path = shared(rel)?;
+    let loaded = load_file(&path, &LoadOptions::default());
+    assert!(!loaded.has_errors(), "{:?}", loaded.diagnostics);
+    let mut a = Agent::new(1);
+    let (_, problems) = a.load(&loaded);
+    assert!(problems.is_empty(), "{problems:?}");
+    a.tracer.watch = watch;
+    a.tracer.capture();
+    let reason = a.run(decisions);
+    let mut t = a.tracer.take_captured();
+    t.push_str(&format!("\nstopped: {reason:?} after {} decisions\n", a.stats.decisions));
+    Some(t)
+}
+
+#[test]
+fn water_jug_watch_1() {
+    if let Some(t) = trace("soar-unit/FunctionalTests_testWaterJug.soar", 1, Some(20000)) {
+        insta::assert_snapshot!(t);
+    }
+}
+
+#[test]
+fn water_jug_watch_5() {
+    if let Some(t) = trace("soar-unit/FunctionalTests_testWaterJug.soar", 5, Some(20000)) {
+        insta::assert_snapshot!(t);
+    }
+}
+
+#[test]
+fn towers_of_hanoi_watch_1() {
+    if let Some(t) = trace("soar-unit/FunctionalTests_testTowersOfHanoi.soar", 1, Some(3000)) {
+        assert!(t.contains("Halted"), "Hanoi must halt: {}", &t[t.len() - 200..]);
+        insta::assert_snapshot!(t);
+    }
+}
+
+/// The first 12 decisions only: the whole run at watch 5 is some megabytes.
+#[test]
+fn towers_of_hanoi_watch_5_first_decisions() {
+    if let Some(t) = trace("soar-unit/FunctionalTests_testTowersOfHanoi.soar", 5, Some(12)) {
+        insta::assert_snapshot!(t);
+    }
+}
