@@ -142,7 +142,10 @@ fn two_requires_are_a_constraint_failure() {
 #[test]
 fn require_and_prohibit_of_one_operator_is_a_constraint_failure() {
     let rules = pref1("req", "a", "<a> !") + &pref1("proh", "a", "<a> ~");
-    assert_eq!(impasse(&decide(&["a", "b"], &rules, 1)), "constraint-failure");
+    assert_eq!(
+        impasse(&decide(&["a", "b"], &rules, 1)),
+        "constraint-failure"
+    );
 }
 
 #[test]

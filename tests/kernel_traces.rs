@@ -33,28 +33,47 @@ fn trace(rel: &str, watch: u8, decisions: Option<u64>) -> Option<String> {
     a.tracer.capture();
     let reason = a.run(decisions);
     let mut t = a.tracer.take_captured();
-    t.push_str(&format!("\nstopped: {reason:?} after {} decisions\n", a.stats.decisions));
+    t.push_str(&format!(
+        "\nstopped: {reason:?} after {} decisions\n",
+        a.stats.decisions
+    ));
     Some(t)
 }
 
 #[test]
 fn water_jug_watch_1() {
-    if let Some(t) = trace("soar-unit/FunctionalTests_testWaterJug.soar", 1, Some(20000)) {
+    if let Some(t) = trace(
+        "soar-unit/FunctionalTests_testWaterJug.soar",
+        1,
+        Some(20000),
+    ) {
         insta::assert_snapshot!(t);
     }
 }
 
 #[test]
 fn water_jug_watch_5() {
-    if let Some(t) = trace("soar-unit/FunctionalTests_testWaterJug.soar", 5, Some(20000)) {
+    if let Some(t) = trace(
+        "soar-unit/FunctionalTests_testWaterJug.soar",
+        5,
+        Some(20000),
+    ) {
         insta::assert_snapshot!(t);
     }
 }
 
 #[test]
 fn towers_of_hanoi_watch_1() {
-    if let Some(t) = trace("soar-unit/FunctionalTests_testTowersOfHanoi.soar", 1, Some(3000)) {
-        assert!(t.contains("Halted"), "Hanoi must halt: {}", &t[t.len() - 200..]);
+    if let Some(t) = trace(
+        "soar-unit/FunctionalTests_testTowersOfHanoi.soar",
+        1,
+        Some(3000),
+    ) {
+        assert!(
+            t.contains("Halted"),
+            "Hanoi must halt: {}",
+            &t[t.len() - 200..]
+        );
         insta::assert_snapshot!(t);
     }
 }
@@ -62,7 +81,11 @@ fn towers_of_hanoi_watch_1() {
 /// The first 12 decisions only: the whole run at watch 5 is some megabytes.
 #[test]
 fn towers_of_hanoi_watch_5_first_decisions() {
-    if let Some(t) = trace("soar-unit/FunctionalTests_testTowersOfHanoi.soar", 5, Some(12)) {
+    if let Some(t) = trace(
+        "soar-unit/FunctionalTests_testTowersOfHanoi.soar",
+        5,
+        Some(12),
+    ) {
         insta::assert_snapshot!(t);
     }
 }
