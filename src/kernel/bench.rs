@@ -68,6 +68,17 @@ pub fn run_agent(mut a: Agent, n: u64) -> (u64, f64, StopReason) {
     (a.stats.decisions, a.stats.kernel_time.as_secs_f64(), r)
 }
 
+/// One Soar-agent workload: row name, file, pre-commands, decision limit, trials, and
+/// whether to report per decision (else total kernel seconds).
+type Workload = (
+    &'static str,
+    &'static str,
+    &'static [&'static str],
+    u64,
+    usize,
+    bool,
+);
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -92,8 +103,7 @@ pub fn run() -> Vec<(String, f64, String)> {
         return rows;
     };
     let agents = shared.join("soar-agents");
-    // (row, file, pre-commands, decision limit, trials, per decision?)
-    let work: [(&str, &str, &[&str], u64, usize, bool); 4] = [
+    let work: [Workload; 4] = [
         (
             "kernel.hanoi",
             "soar-unit/FunctionalTests_testTowersOfHanoi.soar",
