@@ -178,6 +178,10 @@ pub struct Known {
     pub nil: Symbol,
 }
 
+/// `Agent::buffered` states.
+const BUFFERED_ADD: u8 = 1;
+const BUFFERED_REMOVE: u8 = 2;
+
 /// A Soar agent.
 pub struct Agent {
     /// The symbol table.
@@ -206,6 +210,12 @@ pub struct Agent {
     pub(super) id_level: Vec<u32>,
     pub(super) add_buffer: Vec<WmeId>,
     pub(super) remove_buffer: Vec<WmeId>,
+    /// Per WME (by arena index): in the add buffer (1), the remove buffer (2) or neither
+    /// (0), so that buffering stays constant-time when a phase changes thousands of WMEs.
+    pub(super) buffered: Vec<u8>,
+    /// How many pending matches have each (rule, timetags) hash: a retraction looks for
+    /// its match among the pending ones only when the hash says it may be there.
+    pub(super) pending_hashes: FxMap<u64, u32>,
     pub(super) highest_changed: Option<u32>,
     /// Settings.
     pub settings: Settings,
@@ -267,6 +277,8 @@ impl Agent {
             id_level: Vec::new(),
             add_buffer: Vec::new(),
             remove_buffer: Vec::new(),
+            buffered: Vec::new(),
+            pending_hashes: FxMap::default(),
             highest_changed: None,
             settings: Settings::default(),
             stats: Stats::default(),
@@ -446,6 +458,7 @@ impl Agent {
     ) -> WmeId {
         let w = self.wm.add(id, attr, value, acceptable);
         self.add_buffer.push(w);
+        self.set_buffered(w, BUFFERED_ADD);
         self.stats.wme_additions += 1;
         if let (Symbol::Id(_), Symbol::Id(_)) = (id, value) {
             let (li, lv) = (self.level_of(id), self.level_of(value));
@@ -487,9 +500,25 @@ impl Agent {
         }
     }
 
+    fn set_buffered(&mut self, w: WmeId, state: u8) {
+        let i = w.0 as usize;
+        if self.buffered.len() <= i {
+            self.buffered.resize(i + 1, 0);
+        }
+        self.buffered[i] = state;
+    }
+
+    fn buffered(&self, w: WmeId) -> u8 {
+        self.buffered.get(w.0 as usize).copied().unwrap_or(0)
+    }
+
     pub(super) fn wm_remove(&mut self, w: WmeId) {
-        if let Some(pos) = self.add_buffer.iter().position(|x| *x == w) {
+        let state = self.buffered(w);
+        if state == BUFFERED_ADD
+            && let Some(pos) = self.add_buffer.iter().rposition(|x| *x == w)
+        {
             self.add_buffer.remove(pos);
+            self.set_buffered(w, 0);
             if self.tracer.wants(4) {
                 let e = Event::Wme {
                     add: false,
@@ -502,8 +531,9 @@ impl Agent {
             self.stats.wme_removals += 1;
             return;
         }
-        if !self.remove_buffer.contains(&w) {
+        if state != BUFFERED_REMOVE {
             self.remove_buffer.push(w);
+            self.set_buffered(w, BUFFERED_REMOVE);
         }
     }
 
@@ -512,6 +542,7 @@ impl Agent {
         while !self.add_buffer.is_empty() || !self.remove_buffer.is_empty() {
             let adds = std::mem::take(&mut self.add_buffer);
             for w in adds.into_iter().rev() {
+                self.set_buffered(w, 0);
                 let ctx = Ctx::new(&self.wm, &self.syms);
                 self.matcher.add_wme(w, &ctx);
                 self.take_matches();
@@ -519,6 +550,7 @@ impl Agent {
             let removes = std::mem::take(&mut self.remove_buffer);
             let mut invalid: Option<usize> = None;
             for w in removes.into_iter().rev() {
+                self.set_buffered(w, 0);
                 let Some(wme) = self.wm.get(w) else { continue };
                 let tt = wme.timetag;
                 if let Some(deps) = self.justified_by.remove(&tt) {
@@ -716,6 +748,10 @@ impl Agent {
                     let level = self.match_level(&token.wmes);
                     let o = self.classify(prod, rule, &token);
                     let key = self.timetags(&token.wmes);
+                    *self
+                        .pending_hashes
+                        .entry(match_hash(rule, &key))
+                        .or_default() += 1;
                     self.pending.push(Pending {
                         rule,
                         token: token.wmes,
@@ -726,12 +762,16 @@ impl Agent {
                 }
                 MatchChange::Retract { rule, token } => {
                     let key = self.timetags(&token.wmes);
-                    if let Some(pos) = self
-                        .pending
-                        .iter()
-                        .rposition(|p| p.rule == rule && p.key == key)
+                    let maybe_pending = self.pending_hashes.contains_key(&match_hash(rule, &key));
+                    if let Some(pos) = maybe_pending
+                        .then(|| {
+                            self.pending
+                                .iter()
+                                .rposition(|p| p.rule == rule && p.key == key)
+                        })
+                        .flatten()
                     {
-                        self.pending.remove(pos);
+                        self.take_pending(pos);
                     } else if let Some(&k) = self.inst_by_token.get(&(rule, key)) {
                         let level = self.insts[&k].level;
                         self.retractions.push((k, level));
@@ -740,6 +780,19 @@ impl Agent {
             }
         }
         self.changes = changes;
+    }
+
+    /// Remove and return the pending match at `i`.
+    pub(super) fn take_pending(&mut self, i: usize) -> Pending {
+        let p = self.pending.remove(i);
+        let h = match_hash(p.rule, &p.key);
+        if let Some(n) = self.pending_hashes.get_mut(&h) {
+            *n -= 1;
+            if *n == 0 {
+                self.pending_hashes.remove(&h);
+            }
+        }
+        p
     }
 
     /// The timetags of a token's WMEs (all live while the token is reported).
@@ -1329,38 +1382,55 @@ impl Agent {
     }
 
     pub(super) fn sync_acceptable_wmes(&mut self, s: usize) {
+        // A state can have hundreds of proposed operators (Manners): sets, not scans.
         let mut wanted: Vec<Symbol> = Vec::new();
+        let mut wanted_set: FxSet<Symbol> = FxSet::default();
         for t in [PrefType::Require, PrefType::Acceptable] {
             for p in self.slots[s].of(t) {
                 let v = self.pref(*p).value;
-                if !wanted.contains(&v) {
+                if wanted_set.insert(v) {
                     wanted.push(v);
                 }
             }
         }
-        let existing = self.slots[s].acceptable_wmes.clone();
+        let existing = std::mem::take(&mut self.slots[s].acceptable_wmes);
+        let mut kept = Vec::with_capacity(existing.len());
+        let mut gone = Vec::new();
         for (v, w) in existing {
-            if !wanted.contains(&v) {
-                self.slots[s].acceptable_wmes.retain(|(x, _)| *x != v);
-                // Losing the acceptable preference of the selected operator removes it at once.
-                if self.slots[s].wmes.first().is_some_and(|(x, _)| *x == v) {
-                    let id = self.slots[s].id;
-                    self.remove_operator(s);
-                    if let Some(g) = self.goals.iter().position(|g| g.id == id)
-                        && g + 1 < self.goals.len()
-                    {
-                        self.remove_goals_from(g + 1);
-                    }
-                }
-                self.wm_remove(w);
+            if wanted_set.contains(&v) {
+                kept.push((v, w));
+            } else {
+                gone.push((v, w));
             }
         }
-        let (id, attr) = (self.slots[s].id, self.slots[s].attr);
-        for v in wanted {
-            if !self.slots[s].acceptable_wmes.iter().any(|(x, _)| *x == v) {
-                let w = self.wm_add(id, attr, v, true);
-                self.slots[s].acceptable_wmes.insert(0, (v, w));
+        let have: FxSet<Symbol> = kept.iter().map(|(v, _)| *v).collect();
+        self.slots[s].acceptable_wmes = kept;
+        for (v, w) in gone {
+            // Losing the acceptable preference of the selected operator removes it at once.
+            if self.slots[s].wmes.first().is_some_and(|(x, _)| *x == v) {
+                let id = self.slots[s].id;
+                self.remove_operator(s);
+                if let Some(g) = self.goals.iter().position(|g| g.id == id)
+                    && g + 1 < self.goals.len()
+                {
+                    self.remove_goals_from(g + 1);
+                }
             }
+            self.wm_remove(w);
+        }
+        let (id, attr) = (self.slots[s].id, self.slots[s].attr);
+        let mut added = Vec::new();
+        for v in wanted {
+            if !have.contains(&v) {
+                let w = self.wm_add(id, attr, v, true);
+                added.push((v, w));
+            }
+        }
+        // New values go in front, the newest first, as Soar's slot lists are.
+        if !added.is_empty() {
+            added.reverse();
+            added.append(&mut self.slots[s].acceptable_wmes);
+            self.slots[s].acceptable_wmes = added;
         }
     }
 
@@ -1374,4 +1444,10 @@ impl Agent {
         self.decide_non_context_slots();
         self.flush_wm();
     }
+}
+
+/// A hash of a match: its rule and its WMEs' timetags.
+fn match_hash(rule: RuleId, key: &[u64]) -> u64 {
+    use std::hash::{BuildHasher, BuildHasherDefault};
+    BuildHasherDefault::<crate::rete::store::FxHasher>::default().hash_one((rule, key))
 }

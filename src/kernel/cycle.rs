@@ -466,7 +466,7 @@ impl Agent {
                 }
                 any = true;
                 if g == highest || self.may_fire_below(p, change_level) {
-                    let p: Pending = self.pending.remove(i);
+                    let p: Pending = self.take_pending(i);
                     fired.push(self.fire(p));
                 }
             }
