@@ -2,11 +2,51 @@
 //! product is complete or a decision limit is reached.
 
 use super::Product;
+use super::advice::PlannerLink;
 use super::conveyor::Supply;
 use super::env::{CellConfig, CellEnv};
-use super::levels::{LevelError, Levels};
-use super::report::AssemblyReport;
+use super::levels::{CriteriaSource, LevelError, Levels};
+use super::report::{AssemblyReport, PlannerSummary};
 use crate::kernel::{Agent, Policy, StopReason};
+use crate::planner::Planner;
+use std::sync::Arc;
+
+/// How the cell consults the graph-based planner in one run.
+#[derive(Clone)]
+pub struct PlannerChoice {
+    /// Distinct first steps asked for (K).
+    pub k: usize,
+    /// Reject suggestions costing more than this above the best (`^planner.threshold`).
+    pub threshold: Option<f64>,
+    /// Planning criteria; by default the levels file's `[[criteria]]` entry for the chosen
+    /// levels (`basic` when none applies).
+    pub criteria: Option<CriteriaSource>,
+    /// A planner already prepared for this product and these criteria (prepared here
+    /// when `None`); lets many runs share one preparation.
+    pub prepared: Option<Arc<Planner>>,
+}
+
+impl Default for PlannerChoice {
+    fn default() -> Self {
+        PlannerChoice {
+            k: 5,
+            threshold: None,
+            criteria: None,
+            prepared: None,
+        }
+    }
+}
+
+impl std::fmt::Debug for PlannerChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PlannerChoice")
+            .field("k", &self.k)
+            .field("threshold", &self.threshold)
+            .field("criteria", &self.criteria)
+            .field("prepared", &self.prepared.as_ref().map(|p| p.preparation()))
+            .finish()
+    }
+}
 
 /// How to run one assembly.
 #[derive(Clone, Debug)]
@@ -26,6 +66,9 @@ pub struct AssembleOptions {
     pub watch: u8,
     /// Capture the trace instead of discarding it.
     pub capture: bool,
+    /// Consult the planner. A chosen level with `planner = true` (`planner`) turns it on
+    /// with the defaults; setting this adds that level when it is not chosen.
+    pub planner: Option<PlannerChoice>,
 }
 
 impl Default for AssembleOptions {
@@ -38,6 +81,7 @@ impl Default for AssembleOptions {
             max_decisions: 10_000,
             watch: 0,
             capture: false,
+            planner: None,
         }
     }
 }
@@ -51,6 +95,60 @@ pub enum AssembleError {
     /// A rule file has errors: file, line, column and message.
     #[error("{0}")]
     Rules(String),
+    /// The planner's criteria could not be read, or the planner could not be prepared.
+    #[error("planner: {0}")]
+    Planner(String),
+}
+
+/// The levels to load (the planner's level added when the planner is asked for) and the
+/// planner's set-up, if it is used.
+pub fn planner_levels(
+    levels: &Levels,
+    opts: &AssembleOptions,
+) -> Result<(Vec<String>, Option<PlannerChoice>), AssembleError> {
+    let mut names = opts.levels.clone();
+    if opts.planner.is_none() && !levels.planner(&names) {
+        return Ok((names, None));
+    }
+    if !levels.planner(&names) {
+        let l = levels.planner_level().ok_or_else(|| {
+            AssembleError::Planner("the levels file has no level with `planner = true`".into())
+        })?;
+        names.push(l.name.clone());
+    }
+    Ok((names, Some(opts.planner.clone().unwrap_or_default())))
+}
+
+/// Prepare the planner for `product` under the criteria `choice` names (or the levels
+/// file gives for `names`): the planner and the criteria's description.
+pub fn prepare_planner(
+    product: &Product,
+    levels: &Levels,
+    names: &[String],
+    choice: &PlannerChoice,
+) -> Result<(Arc<Planner>, String), AssembleError> {
+    let source = choice
+        .criteria
+        .clone()
+        .or_else(|| levels.criteria_for(names))
+        .unwrap_or(CriteriaSource::Builtin("basic".into()));
+    let described = source.describe();
+    if let Some(p) = &choice.prepared {
+        if p.len() != product.len() {
+            return Err(AssembleError::Planner(format!(
+                "the prepared planner is for {} components, the product has {}",
+                p.len(),
+                product.len()
+            )));
+        }
+        return Ok((p.clone(), described));
+    }
+    let criteria = source
+        .load()
+        .map_err(|e| AssembleError::Planner(e.to_string()))?;
+    let planner =
+        Planner::new(product, &criteria).map_err(|e| AssembleError::Planner(e.to_string()))?;
+    Ok((Arc::new(planner), described))
 }
 
 /// Load the rules of `names` from `levels` into `agent`.
@@ -106,13 +204,30 @@ pub fn assemble_with(
     if let Some(f) = trace_json {
         agent.tracer.json_to(Box::new(std::io::BufWriter::new(f)));
     }
-    load_levels(&mut agent, levels, &opts.levels)?;
+    let (names, choice) = planner_levels(levels, opts)?;
+    let prepared = match &choice {
+        Some(c) => Some((prepare_planner(product, levels, &names, c)?, c)),
+        None => None,
+    };
+    load_levels(&mut agent, levels, &names)?;
     let mut cell_cfg = opts.cell.clone();
     cell_cfg.gripper_rule = opts
         .gripper_rule
-        .unwrap_or_else(|| levels.gripper_rule(&opts.levels));
-    let mut env = CellEnv::new(product.clone(), cell_cfg);
+        .unwrap_or_else(|| levels.gripper_rule(&names));
+    let mut env = match &prepared {
+        Some(((planner, _), c)) => CellEnv::with_planner(
+            product.clone(),
+            cell_cfg,
+            PlannerLink {
+                planner: planner.clone(),
+                k: c.k,
+                threshold: c.threshold,
+            },
+        ),
+        None => CellEnv::new(product.clone(), cell_cfg),
+    };
     let stop = agent.run_in(&mut env, Some(opts.max_decisions));
+    let planner_time = env.planner_time();
     agent.tracer.flush();
     let trace = if opts.capture {
         agent.tracer.take_captured()
@@ -121,7 +236,7 @@ pub fn assemble_with(
     };
     let mut r = AssemblyReport {
         product: product.name().to_string(),
-        levels: opts.levels.clone(),
+        levels: names,
         supply: match opts.cell.supply {
             Supply::Deterministic => "deterministic".into(),
             Supply::Stochastic => "stochastic".into(),
@@ -143,8 +258,27 @@ pub fn assemble_with(
         decisions: agent.stats.decisions,
         elaboration_cycles: agent.stats.elaboration_cycles,
         firings: agent.stats.firings,
-        kernel_seconds: agent.stats.kernel_time.as_secs_f64(),
-        planner_seconds: 0.0,
+        kernel_seconds: agent
+            .stats
+            .kernel_time
+            .saturating_sub(planner_time)
+            .as_secs_f64(),
+        planner_seconds: planner_time.as_secs_f64(),
+        planner: prepared.map(|((planner, criteria), c)| {
+            let p = planner.preparation();
+            PlannerSummary {
+                criteria,
+                k: c.k,
+                threshold: c.threshold,
+                mode: p.mode.clone(),
+                heuristic: p.heuristic.clone(),
+                prepare_seconds: p.seconds,
+                prepare_bytes: p.bytes,
+                queries: env.planner_queries(),
+                errors: env.planner_errors().to_vec(),
+                followed_best: 0,
+            }
+        }),
     };
     r.derive();
     Ok((r, trace))

@@ -7,6 +7,7 @@
 //! `^status complete` or `^status error ^reason <why>`. Refused commands are counted and
 //! never applied.
 
+use super::advice::{Advisor, PlannerLink, Shape};
 use super::buffer::Buffer;
 use super::conveyor::{Conveyor, Part, Supply};
 use super::motion::{Motion, MotionTimes};
@@ -75,6 +76,13 @@ pub struct Step {
     pub seconds: f64,
     /// Whether the gripper rule allowed the robot to place it at that moment.
     pub robot_could: bool,
+    /// The rank of this component among the planner's suggestions shown when it was
+    /// placed (`None`: not suggested, or no planner).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub suggested_rank: Option<usize>,
+    /// How much more than the best suggestion that suggestion cost (0: a best one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub suggested_delta: Option<f64>,
 }
 
 /// One refused command.
@@ -100,6 +108,7 @@ struct Links {
     gripper: Symbol,
     slots: Vec<Symbol>,
     supply: Vec<(String, Symbol)>,
+    planner: Option<Symbol>,
 }
 
 /// The cell: state, counters and the link bookkeeping.
@@ -121,6 +130,8 @@ pub struct CellEnv {
     links: Option<Links>,
     shown: IndexMap<(Symbol, Symbol, Symbol), WmeId>,
     handled: IndexMap<Symbol, Vec<WmeId>>,
+    advisor: Option<Advisor>,
+    positions: Vec<[f64; 3]>,
 }
 
 impl CellEnv {
@@ -152,10 +163,54 @@ impl CellEnv {
             links: None,
             shown: IndexMap::new(),
             handled: IndexMap::new(),
+            advisor: None,
+            positions: product
+                .components()
+                .iter()
+                .map(|c| [c.min.x, c.min.y, c.min.z])
+                .collect(),
             neighbours,
             product,
             config,
         }
+    }
+
+    /// A cell that consults the graph-based planner each input phase while it is idle and
+    /// shows its suggestions on the input link (`^planner`). The planner must have been
+    /// prepared for `product`.
+    pub fn with_planner(product: Product, config: CellConfig, link: PlannerLink) -> CellEnv {
+        let mut env = CellEnv::new(product, config);
+        env.advisor = Some(Advisor::new(link));
+        env
+    }
+
+    /// Time spent asking the planner (queries and the feasibility check).
+    pub fn planner_time(&self) -> std::time::Duration {
+        self.advisor
+            .as_ref()
+            .map_or(std::time::Duration::ZERO, |a| a.time)
+    }
+
+    /// Queries made to the planner.
+    pub fn planner_queries(&self) -> u64 {
+        self.advisor.as_ref().map_or(0, |a| a.queries)
+    }
+
+    /// Queries the planner refused (their messages).
+    pub fn planner_errors(&self) -> &[String] {
+        self.advisor.as_ref().map_or(&[], |a| &a.errors)
+    }
+
+    /// How the planner is consulted, if it is.
+    pub fn planner_link(&self) -> Option<&PlannerLink> {
+        self.advisor.as_ref().map(|a| a.link())
+    }
+
+    /// The components the planner rules out as next steps now (empty without a planner).
+    pub fn planner_infeasible(&self) -> Vec<ComponentId> {
+        self.advisor
+            .as_ref()
+            .map_or_else(Vec::new, |a| a.infeasible().collect())
     }
 
     /// The product being assembled.
@@ -272,6 +327,12 @@ impl CellEnv {
                 s
             })
             .collect();
+        let planner = self.advisor.is_some().then(|| {
+            let p = agent.new_input_id('N');
+            let a = agent.syms.str("planner");
+            agent.add_input(root, a, p);
+            p
+        });
         let mut kinds: Vec<String> = self.product.kinds().iter().map(|s| s.to_string()).collect();
         if self.config.supply == Supply::Stochastic && self.config.distractors > 0 {
             kinds.push("distractor".into());
@@ -297,6 +358,7 @@ impl CellEnv {
             gripper,
             slots,
             supply,
+            planner,
         });
     }
 
@@ -377,7 +439,53 @@ impl CellEnv {
             let a = agent.syms.str("last-placed");
             out.push((root, a, comp[i]));
         }
+        self.advise(agent, &comp, &mut out);
         out
+    }
+
+    /// Ask the planner while the cell is idle (no motion under way) and show its answer.
+    fn advise(
+        &mut self,
+        agent: &mut Agent,
+        comp: &[Symbol],
+        out: &mut Vec<(Symbol, Symbol, Symbol)>,
+    ) {
+        let Some(root) = self.links.as_ref().and_then(|l| l.planner) else {
+            return;
+        };
+        let Some(advisor) = self.advisor.as_mut() else {
+            return;
+        };
+        let shape = Shape {
+            comp,
+            positions: &self.positions,
+        };
+        if self.motion == Motion::Idle {
+            let built = crate::planner::ComponentSet::from_ids(
+                (0..self.placed.len())
+                    .filter(|&i| self.placed[i])
+                    .map(|i| ComponentId(i as u32)),
+            );
+            let mut available: Vec<(String, usize)> = Vec::new();
+            for p in self
+                .holding
+                .iter()
+                .chain(self.buffer.parts())
+                .chain(self.conveyor.visible())
+            {
+                match available.iter_mut().find(|(k, _)| *k == p.kind) {
+                    Some(e) => e.1 += 1,
+                    None => available.push((p.kind.clone(), 1)),
+                }
+            }
+            available.sort();
+            let last = self.steps.last().map(|s| match s.by {
+                Actor::Robot => crate::planner::Agent::Robot,
+                Actor::Human => crate::planner::Agent::Human,
+            });
+            advisor.update(agent, built, available, last, &shape);
+        }
+        out.extend(advisor.triples(agent, root, &shape));
     }
 
     fn refuse(&mut self, agent: &mut Agent, cmd: Symbol, name: &str, reason: &str) {
@@ -492,6 +600,7 @@ impl CellEnv {
 
     fn place(&mut self, c: usize, part: u32, by: Actor, seconds: f64) {
         let robot_could = self.robot_can(c);
+        let advice = self.advisor.as_ref().and_then(|a| a.rank_of(c));
         self.take_part(part);
         self.placed[c] = true;
         self.last_placed = Some(c);
@@ -503,6 +612,8 @@ impl CellEnv {
             by,
             seconds,
             robot_could,
+            suggested_rank: advice.map(|a| a.0),
+            suggested_delta: advice.map(|a| a.1),
         });
     }
 

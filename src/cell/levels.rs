@@ -12,6 +12,7 @@ pub const EMBEDDED: &[(&str, &str)] = &[
     ("adjacency.soar", include_str!("../../rules/adjacency.soar")),
     ("gripper.soar", include_str!("../../rules/gripper.soar")),
     ("mtm.soar", include_str!("../../rules/mtm.soar")),
+    ("planner.soar", include_str!("../../rules/planner.soar")),
     (
         "strategies/row-first.soar",
         include_str!("../../rules/strategies/row-first.soar"),
@@ -43,11 +44,26 @@ pub struct Level {
     /// Whether choosing this level makes the gripper rule hold physically in the cell.
     #[serde(default)]
     pub gripper_rule: bool,
+    /// Whether choosing this level makes the cell consult the graph-based planner.
+    #[serde(default)]
+    pub planner: bool,
+}
+
+/// Which planning criteria the planner uses for a set of chosen levels.
+#[derive(Clone, Debug, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CriteriaChoice {
+    /// The levels that must all be chosen.
+    pub when: Vec<String>,
+    /// A built-in criteria name (`scenario-2`) or a TOML file relative to the levels file.
+    pub criteria: String,
 }
 
 #[derive(serde::Deserialize)]
 struct LevelsDoc {
     level: Vec<Level>,
+    #[serde(default)]
+    criteria: Vec<CriteriaChoice>,
 }
 
 /// What can go wrong reading levels.
@@ -84,6 +100,8 @@ pub enum LevelError {
 pub struct Levels {
     /// The levels in file order.
     pub levels: Vec<Level>,
+    /// The planning criteria per level set, in file order.
+    pub criteria: Vec<CriteriaChoice>,
     dir: Option<PathBuf>,
 }
 
@@ -108,8 +126,22 @@ impl Levels {
             file: file.to_string(),
             message: e.to_string(),
         })?;
+        for c in &doc.criteria {
+            for n in &c.when {
+                if !doc.level.iter().any(|l| &l.name == n) {
+                    return Err(LevelError::Toml {
+                        file: file.to_string(),
+                        message: format!(
+                            "[[criteria]] `{}`: `when` names the unknown level `{n}`",
+                            c.criteria
+                        ),
+                    });
+                }
+            }
+        }
         Ok(Levels {
             levels: doc.level,
+            criteria: doc.criteria,
             dir,
         })
     }
@@ -163,10 +195,83 @@ impl Levels {
         }
     }
 
+    /// Whether any of the named levels makes the cell consult the planner.
+    pub fn planner(&self, names: &[String]) -> bool {
+        names.iter().any(|n| self.get(n).is_ok_and(|l| l.planner))
+    }
+
+    /// The first level that consults the planner (`planner` in the embedded file).
+    pub fn planner_level(&self) -> Option<&Level> {
+        self.levels.iter().find(|l| l.planner)
+    }
+
+    /// The planning criteria for the chosen levels: of the `[[criteria]]` entries whose
+    /// `when` levels are all chosen, the one with the most levels (the first on a tie).
+    /// Built-in criteria names are returned as they are; file names relative to the levels
+    /// file's folder become paths. `None` when no entry applies.
+    pub fn criteria_for(&self, names: &[String]) -> Option<CriteriaSource> {
+        let mut best: Option<&CriteriaChoice> = None;
+        for c in &self.criteria {
+            if c.when.iter().all(|w| names.contains(w))
+                && best.is_none_or(|b| c.when.len() > b.when.len())
+            {
+                best = Some(c);
+            }
+        }
+        let c = best?;
+        Some(
+            if crate::planner::Criteria::builtin_names().contains(&c.criteria.as_str()) {
+                CriteriaSource::Builtin(c.criteria.clone())
+            } else {
+                let p = PathBuf::from(&c.criteria);
+                CriteriaSource::File(match &self.dir {
+                    Some(d) => d.join(p),
+                    None => p,
+                })
+            },
+        )
+    }
+
     /// Whether any of the named levels makes the gripper rule physical.
     pub fn gripper_rule(&self, names: &[String]) -> bool {
         names
             .iter()
             .any(|n| self.get(n).is_ok_and(|l| l.gripper_rule))
+    }
+}
+
+/// Where planning criteria come from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum CriteriaSource {
+    /// A built-in criteria file by name (`rules/criteria/NAME.toml`).
+    Builtin(String),
+    /// A criteria file on disk.
+    File(PathBuf),
+}
+
+impl CriteriaSource {
+    /// `scenario-2`, or the file's path.
+    pub fn describe(&self) -> String {
+        match self {
+            CriteriaSource::Builtin(n) => n.clone(),
+            CriteriaSource::File(p) => p.display().to_string(),
+        }
+    }
+
+    /// A name given by a user: a built-in name, or else a path.
+    pub fn parse(text: &str) -> CriteriaSource {
+        if crate::planner::Criteria::builtin_names().contains(&text) {
+            CriteriaSource::Builtin(text.to_string())
+        } else {
+            CriteriaSource::File(PathBuf::from(text))
+        }
+    }
+
+    /// Read the criteria.
+    pub fn load(&self) -> Result<crate::planner::Criteria, crate::planner::CriteriaError> {
+        match self {
+            CriteriaSource::Builtin(n) => crate::planner::Criteria::builtin(n),
+            CriteriaSource::File(p) => crate::planner::Criteria::load(p),
+        }
     }
 }

@@ -23,10 +23,12 @@
 //! assert!(gripper_can_place(&n, &placed, product.find("c2").unwrap()));
 //! ```
 
+pub mod advice;
 pub mod assemble;
 pub mod bench;
 pub mod buffer;
 pub mod conveyor;
+pub mod effect;
 pub mod env;
 pub mod file;
 mod generators;

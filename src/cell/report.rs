@@ -47,10 +47,42 @@ pub struct AssemblyReport {
     pub elaboration_cycles: u64,
     /// Production firings.
     pub firings: u64,
-    /// CPU time in the kernel, seconds.
+    /// Time in the kernel's phases, seconds, without the planner's queries (which run in
+    /// the input phase).
     pub kernel_seconds: f64,
-    /// CPU time in the planner, seconds (0: the planner is not called by the rules yet).
+    /// Time in the planner's queries, seconds (0 without the planner; its one-time
+    /// preparation is in [`PlannerSummary::prepare_seconds`]).
     pub planner_seconds: f64,
+    /// How the planner was consulted (`None`: it was off).
+    pub planner: Option<PlannerSummary>,
+}
+
+/// The planner's part of a run.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct PlannerSummary {
+    /// The planning criteria (a built-in name or a file).
+    pub criteria: String,
+    /// Distinct first steps asked for.
+    pub k: usize,
+    /// The cost threshold shown to the rules.
+    pub threshold: Option<f64>,
+    /// `dense`, `sparse` or `heuristic` (see `planner::Preparation`).
+    pub mode: String,
+    /// The cost-to-go bound in words.
+    pub heuristic: String,
+    /// The one-time preparation's time, seconds (done once per product and criteria;
+    /// shared when runs reuse a prepared planner).
+    pub prepare_seconds: f64,
+    /// Bytes the preparation keeps.
+    pub prepare_bytes: u64,
+    /// Queries made (the planner is asked again only when the built set, the parts at
+    /// hand or the last agent changed).
+    pub queries: u64,
+    /// Queries that failed, with their messages.
+    pub errors: Vec<String>,
+    /// Placements of a component the planner suggested at the best cost (rank 1 or tied
+    /// with it).
+    pub followed_best: usize,
 }
 
 impl AssemblyReport {
@@ -75,6 +107,22 @@ impl AssemblyReport {
         self.robot_mtm_seconds = sum(Actor::Robot);
         self.human_mtm_seconds = sum(Actor::Human);
         self.refused = self.refusals.len();
+        let followed = self
+            .steps
+            .iter()
+            .filter(|s| s.suggested_delta == Some(0.0))
+            .count();
+        if let Some(p) = &mut self.planner {
+            p.followed_best = followed;
+        }
+    }
+
+    /// Mean position of the manual steps in the sequence, each divided by the number of
+    /// components (1.0 = the last step); `None` without manual steps.
+    pub fn mean_manual_position(&self) -> Option<f64> {
+        let n = self.components.max(1) as f64;
+        let p = &self.manual_positions;
+        (!p.is_empty()).then(|| p.iter().map(|&i| i as f64 / n).sum::<f64>() / p.len() as f64)
     }
 
     /// The component names in placement order.
@@ -94,11 +142,13 @@ impl AssemblyReport {
             self.feed,
             self.seed
         );
-        let _ = writeln!(
+        let ranks = self.planner.is_some();
+        let _ = write!(
             s,
             "{:>4}  {:<10} {:<18} {:<6} {:>8}",
             "step", "component", "position", "by", "MTM s"
         );
+        let _ = writeln!(s, "{}", if ranks { "  planner rank" } else { "" });
         for (i, st) in self.steps.iter().enumerate() {
             let pos = format!(
                 "({}, {}, {})",
@@ -108,7 +158,7 @@ impl AssemblyReport {
                 Actor::Robot => "robot",
                 Actor::Human => "human",
             };
-            let _ = writeln!(
+            let _ = write!(
                 s,
                 "{:>4}  {:<10} {:<18} {:<6} {:>8.3}",
                 i + 1,
@@ -117,6 +167,12 @@ impl AssemblyReport {
                 by,
                 st.seconds
             );
+            let rank = match (ranks, st.suggested_rank) {
+                (false, _) => String::new(),
+                (true, Some(r)) => format!("  {r:>12}"),
+                (true, None) => format!("  {:>12}", "-"),
+            };
+            let _ = writeln!(s, "{rank}");
         }
         let _ = writeln!(
             s,
@@ -150,6 +206,27 @@ impl AssemblyReport {
             self.kernel_seconds * 1e3,
             self.planner_seconds * 1e3
         );
+        if let Some(p) = &self.planner {
+            let _ = writeln!(
+                s,
+                "planner: criteria {}, K={}{}, {} ({}), {} queries in {:.3} ms, a best suggestion followed in {} of {} steps; one-time preparation {:.3} s, {} bytes",
+                p.criteria,
+                p.k,
+                p.threshold
+                    .map_or(String::new(), |t| format!(", threshold {t}")),
+                p.mode,
+                p.heuristic,
+                p.queries,
+                self.planner_seconds * 1e3,
+                p.followed_best,
+                self.steps.len(),
+                p.prepare_seconds,
+                p.prepare_bytes
+            );
+            for e in &p.errors {
+                let _ = writeln!(s, "planner error: {e}");
+            }
+        }
         s
     }
 }

@@ -1,10 +1,10 @@
 //! `cognicell assemble`, `compare` and `demo`: run the assembly cell under rule control and
 //! report the sequence, manual steps, MTM times and the kernel's counters.
 
-use crate::cell::assemble::{AssembleOptions, assemble};
+use crate::cell::assemble::{AssembleOptions, PlannerChoice, assemble};
 use crate::cell::conveyor::Supply;
 use crate::cell::file::load_product;
-use crate::cell::levels::Levels;
+use crate::cell::levels::{CriteriaSource, Levels};
 use crate::cell::report::AssemblyReport;
 use crate::cell::{ModelSpec, Product};
 use clap::Args;
@@ -40,12 +40,80 @@ pub struct CellArgs {
     pub max_decisions: u64,
 }
 
+/// On or off.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Switch {
+    /// On.
+    On,
+    /// Off.
+    Off,
+}
+
+/// The graph-based planner's options.
+#[derive(Args, Debug, Clone)]
+pub struct PlannerArgs {
+    /// Consult the graph-based planner (adds the `planner` level); `off` removes any
+    /// planner level. Default: off, unless `--levels` names the planner level.
+    #[arg(long)]
+    pub planner: Option<Switch>,
+    /// Distinct first steps the planner suggests (K).
+    #[arg(long, default_value_t = 5)]
+    pub k: usize,
+    /// Reject suggestions costing more than this above the best one.
+    #[arg(long)]
+    pub planner_threshold: Option<f64>,
+    /// Planning criteria: a built-in name (basic, scenario-1, scenario-2, human-robot,
+    /// strategies) or a TOML file; default: the levels file's choice for the levels.
+    #[arg(long)]
+    pub criteria: Option<String>,
+}
+
+impl PlannerArgs {
+    /// Apply to assembly options (levels already set); errors are bad input.
+    pub fn apply(&self, o: &mut AssembleOptions, levels: &Levels) -> Result<(), String> {
+        if self.k == 0 {
+            return Err("--k: expected at least 1 suggestion, found 0".into());
+        }
+        if let Some(t) = self.planner_threshold
+            && !(t.is_finite() && t >= 0.0)
+        {
+            return Err(format!(
+                "--planner-threshold: expected a cost of 0 or more, found {t}"
+            ));
+        }
+        let on = match self.planner {
+            Some(Switch::On) => true,
+            Some(Switch::Off) => {
+                o.levels.retain(|n| !levels.get(n).is_ok_and(|l| l.planner));
+                false
+            }
+            None => levels.planner(&o.levels),
+        };
+        if on {
+            o.planner = Some(PlannerChoice {
+                k: self.k,
+                threshold: self.planner_threshold,
+                criteria: self.criteria.as_deref().map(CriteriaSource::parse),
+                prepared: None,
+            });
+        } else if self.criteria.is_some() || self.planner_threshold.is_some() {
+            return Err(
+                "--criteria and --planner-threshold need the planner: add --planner on".into(),
+            );
+        }
+        Ok(())
+    }
+}
+
 /// `cognicell assemble`.
 #[derive(Args, Debug)]
 pub struct AssembleArgs {
     /// The cell.
     #[command(flatten)]
     pub cell: CellArgs,
+    /// The planner.
+    #[command(flatten)]
+    pub planner: PlannerArgs,
     /// Knowledge levels, comma-separated, in load order.
     #[arg(long, default_value = "basic,adjacency,gripper", value_delimiter = ',')]
     pub levels: Vec<String>,
@@ -121,6 +189,9 @@ pub fn run(a: &AssembleArgs) -> ExitCode {
         (Err(e), _) | (_, Err(e)) => return bad(e),
     };
     let mut o = options(&a.cell, &a.levels);
+    if let Err(e) = a.planner.apply(&mut o, &levels) {
+        return bad(e);
+    }
     o.watch = a.watch.unwrap_or(0);
     o.capture = a.watch.is_some();
     let trace_json = match &a.trace_json {
@@ -242,5 +313,127 @@ pub fn demo() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::from(1)
         }
+    }
+}
+
+/// `cognicell planner-effect`.
+#[derive(Args, Debug)]
+pub struct EffectArgs {
+    /// Model types by name or number (slab or 2, block or 3, stack or 4, ...).
+    #[arg(long, default_value = "slab,block,stack", value_delimiter = ',')]
+    pub types: Vec<String>,
+    /// Model sizes.
+    #[arg(long, default_value = "8,12,16,20,24", value_delimiter = ',')]
+    pub sizes: Vec<usize>,
+    /// Seeds (of the agent's exploration and the stochastic supply).
+    #[arg(long, default_value = "1,2,3,4,5", value_delimiter = ',')]
+    pub seeds: Vec<u64>,
+    /// Supplies.
+    #[arg(
+        long,
+        default_value = "deterministic,stochastic",
+        value_delimiter = ','
+    )]
+    pub supply: Vec<Supply>,
+    /// Parts within reach on the conveyor (k).
+    #[arg(long, default_value_t = 4)]
+    pub feed: usize,
+    /// Distractor parts mixed into stochastic supply.
+    #[arg(long, default_value_t = 3)]
+    pub distractors: usize,
+    /// Distinct first steps the planner suggests (K).
+    #[arg(long, default_value_t = 5)]
+    pub k: usize,
+    /// Planning criteria (default: the levels file's choice, scenario-2).
+    #[arg(long)]
+    pub criteria: Option<String>,
+    /// A levels.toml of your own.
+    #[arg(long)]
+    pub rules: Option<PathBuf>,
+    /// Print CSV instead of a table.
+    #[arg(long, conflicts_with = "json")]
+    pub csv: bool,
+    /// Print the rows as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Run `cognicell planner-effect`.
+pub fn effect(a: &EffectArgs) -> ExitCode {
+    use crate::cell::ModelType;
+    use crate::cell::effect::{EffectOptions, csv, planner_effect, table};
+    let mut types = Vec::new();
+    for t in &a.types {
+        let l = t.trim().to_ascii_lowercase();
+        match ModelType::ALL
+            .into_iter()
+            .find(|m| m.name() == l || m.number().to_string() == l)
+        {
+            Some(m) => types.push(m),
+            None => {
+                return bad(format!(
+                    "--types: unknown model type `{t}` (expected plane, slab, block, stack, tower or 1-5)"
+                ));
+            }
+        }
+    }
+    if let Some(s) = a.sizes.iter().find(|&&s| s == 0 || s > 64) {
+        return bad(format!("--sizes: expected sizes from 1 to 64, found {s}"));
+    }
+    if a.k == 0 {
+        return bad("--k: expected at least 1 suggestion, found 0");
+    }
+    let levels = match &a.rules {
+        Some(p) => match Levels::from_file(p) {
+            Ok(l) => l,
+            Err(e) => return bad(e),
+        },
+        None => Levels::embedded(),
+    };
+    let opts = EffectOptions {
+        types,
+        sizes: a.sizes.clone(),
+        seeds: a.seeds.clone(),
+        supplies: a.supply.clone(),
+        feed: a.feed.max(1),
+        distractors: a.distractors,
+        k: a.k,
+        criteria: a.criteria.as_deref().map(CriteriaSource::parse),
+    };
+    match planner_effect(&levels, &opts) {
+        Ok(rows) => {
+            if a.json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&rows).expect("rows serialize")
+                );
+            } else if a.csv {
+                print!("{}", csv(&rows));
+            } else {
+                println!(
+                    "Manual steps without and with the graph-based planner (levels basic,adjacency,gripper;"
+                );
+                println!(
+                    "feed {}, K = {}, seeds {:?}, supply {}). Human position: mean ± sd of manual-step",
+                    opts.feed,
+                    opts.k,
+                    opts.seeds,
+                    a.supply
+                        .iter()
+                        .map(|s| match s {
+                            Supply::Deterministic => "deterministic",
+                            Supply::Stochastic => "stochastic",
+                        })
+                        .collect::<Vec<_>>()
+                        .join("+")
+                );
+                println!(
+                    "positions / n (1 = last step); optimum: fewest manual steps of any valid sequence.\n"
+                );
+                print!("{}", table(&rows));
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => bad(e),
     }
 }

@@ -50,6 +50,9 @@ pub enum Command {
     Compare(Box<assemble::CompareArgs>),
     /// Assemble plane-8 with basic, adjacency and gripper knowledge and print a summary.
     Demo,
+    /// Manual steps with the graph-based planner and without (scenario 2, models of types
+    /// 2–4), averaged over seeds and supplies, as a table.
+    PlannerEffect(Box<assemble::EffectArgs>),
 }
 
 /// Parse the process arguments, run the command and return its exit code.
@@ -76,5 +79,6 @@ pub fn main() -> ExitCode {
         Command::Assemble(args) => assemble::run(&args),
         Command::Compare(args) => assemble::compare(&args),
         Command::Demo => assemble::demo(),
+        Command::PlannerEffect(args) => assemble::effect(&args),
     }
 }

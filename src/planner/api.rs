@@ -511,6 +511,49 @@ impl Planner {
         })
     }
 
+    /// The next steps the planner rules out from `built`: unplaced components whose bottom
+    /// neighbours are placed but which a hard criterion forbids now, or after which every
+    /// continuation provably leaves more components unplaced than the best continuation of
+    /// `plan` (the answer to a query from `built`) does. With exact tables "provably" is
+    /// exact; with the pattern database it uses the lower bound, so it never rules out a
+    /// step that could do as well. Ascending by component.
+    pub fn infeasible_steps(
+        &self,
+        built: &ComponentSet,
+        plan: &Plan,
+    ) -> Result<Vec<ComponentId>, PlanError> {
+        self.check_built(built)?;
+        let n = self.len() as u64;
+        let target = plan
+            .suggestions
+            .iter()
+            .map(|s| n - s.final_progress as u64)
+            .min();
+        Ok(with_core!(&self.inner, core => {
+            let m = &core.model;
+            let s = built.to_state();
+            let scale = m.deficit_scale();
+            let mut out = Vec::new();
+            m.candidates(s).for_each(|c| {
+                let ruled_out = match m.rate(s, c) {
+                    None => true,
+                    Some(r) => target.is_some_and(|t| {
+                        let next = s.with(c);
+                        let key = match &core.store {
+                            Store::Exact(tab) => tab.key(next, Some(r.agent)),
+                            Store::Heuristic(p) => Some(p.key(next)),
+                        };
+                        key.is_some_and(|k| k / scale > t)
+                    }),
+                };
+                if ruled_out {
+                    out.push(ComponentId(c as u32));
+                }
+            });
+            out
+        }))
+    }
+
     /// Rate one step: `None` when a hard criterion forbids it, it is already placed or not
     /// supported yet.
     pub fn rate_step(
