@@ -1,5 +1,6 @@
 //! Planner benchmarks: plane-24 enumeration, preparation and K = 5 queries, and heuristic
-//! queries on 48- and 64-component planes and slabs (the workloads of `planner::bench::run`).
+//! queries on 48- and 64-component planes and slabs (the workloads of `planner::bench::run`),
+//! and whole plane-24 assemblies with the planner off and on (`cell::bench::planner_rows`).
 
 use cognicell::cell::{ModelSpec, Product};
 use cognicell::planner::bench::bench_query;
@@ -74,5 +75,23 @@ fn queries(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, enumeration, preparation, queries);
+/// Whole plane-24 assemblies (scenario 2) with the planner off and on (prepared once).
+fn assembly(c: &mut Criterion) {
+    use cognicell::cell::bench::assembly_with_planner;
+    let plane = model("plane-24");
+    let planner = std::sync::Arc::new(
+        Planner::new(&plane, &Criteria::builtin("scenario-2").unwrap()).unwrap(),
+    );
+    let mut g = c.benchmark_group("assemble");
+    g.sample_size(20);
+    g.bench_function("plane-24 planner off", |b| {
+        b.iter(|| black_box(assembly_with_planner(&plane, None, 1)))
+    });
+    g.bench_function("plane-24 planner on", |b| {
+        b.iter(|| black_box(assembly_with_planner(&plane, Some(&planner), 1)))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, enumeration, preparation, queries, assembly);
 criterion_main!(benches);

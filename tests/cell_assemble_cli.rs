@@ -147,3 +147,113 @@ fn golden_plane_4_mtm_trace() {
     assert_eq!(text.matches("(release)").count(), 4, "{text}");
     insta::assert_snapshot!(text);
 }
+
+fn json_of(args: &[&str]) -> serde_json::Value {
+    let out = cli().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn assemble_with_the_planner_reports_it_apart() {
+    let v = json_of(&[
+        "assemble",
+        "--model",
+        "slab-8",
+        "--planner",
+        "on",
+        "--k",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(v["complete"], true);
+    assert_eq!(v["levels"].as_array().unwrap().last().unwrap(), "planner");
+    let p = &v["planner"];
+    assert_eq!(p["criteria"], "scenario-2");
+    assert_eq!(p["k"], 3);
+    assert_eq!(p["mode"], "dense");
+    assert!(p["queries"].as_u64().unwrap() >= 7);
+    assert!(v["planner_seconds"].as_f64().unwrap() > 0.0);
+    let steps = v["steps"].as_array().unwrap();
+    assert!(
+        steps
+            .iter()
+            .all(|s| s["suggested_rank"].as_u64().unwrap() <= 3)
+    );
+    // the text report has the planner's line and a rank column
+    let out = cli()
+        .args(["assemble", "--model", "slab-8", "--planner", "on"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("planner rank"), "{text}");
+    assert!(text.contains("planner: criteria scenario-2, K=5"), "{text}");
+    // off wins over a planner level in --levels
+    let v = json_of(&[
+        "assemble",
+        "--model",
+        "slab-8",
+        "--levels",
+        "basic,adjacency,gripper,planner",
+        "--planner",
+        "off",
+        "--json",
+    ]);
+    assert!(v["planner"].is_null());
+    assert_eq!(v["levels"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn bad_planner_options_exit_2_with_a_message() {
+    for (args, msg) in [
+        (vec!["--planner", "on", "--k", "0"], "--k"),
+        (
+            vec!["--planner", "on", "--criteria", "no/such/criteria.toml"],
+            "no/such/criteria.toml",
+        ),
+        (vec!["--planner-threshold", "2"], "--planner on"),
+        (
+            vec!["--planner", "on", "--planner-threshold", "-1"],
+            "--planner-threshold",
+        ),
+    ] {
+        let out = cli().arg("assemble").args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(msg), "{args:?}: {err}");
+    }
+    let out = cli()
+        .args(["planner-effect", "--types", "wing"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--types"));
+}
+
+#[test]
+fn planner_effect_csv_has_one_row_per_model() {
+    let out = cli()
+        .args([
+            "planner-effect",
+            "--types",
+            "slab,4",
+            "--sizes",
+            "8",
+            "--seeds",
+            "1,2",
+            "--csv",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 3, "{text}");
+    assert!(lines[0].starts_with("model,type,size,runs,manual_off,manual_on,"));
+    assert!(lines[1].starts_with("slab-8,2,8,4,"), "{text}");
+    assert!(lines[2].starts_with("stack-8,4,8,4,"), "{text}");
+}

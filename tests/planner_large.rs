@@ -85,6 +85,29 @@ fn hundred_components_use_wide_bitsets() {
     assert!(plan.suggestions.iter().all(|s| s.cost == 90.0));
 }
 
+/// Automatic preparation of products too large for exact tables: when the subsets of the
+/// ground components alone overflow the memory budget, the heuristic is chosen at once
+/// (no enumeration of the support-closed states first); a tall product over 26 components
+/// still gets exact sparse tables.
+#[test]
+fn automatic_preparation_chooses_the_heuristic_for_wide_products() {
+    let criteria = Criteria::builtin("scenario-2").unwrap();
+    for name in ["plane-48", "slab-64"] {
+        let p = name.parse::<ModelSpec>().unwrap().generate();
+        let planner = Planner::new(&p, &criteria).unwrap();
+        let prep = planner.preparation();
+        assert_eq!(prep.mode, "heuristic", "{name}");
+        assert!(prep.heuristic.starts_with("pattern database"), "{name}");
+        assert_eq!(prep.rows, 0);
+    }
+    let tower = "tower-40".parse::<ModelSpec>().unwrap().generate();
+    let prep = Planner::new(&tower, &criteria)
+        .unwrap()
+        .preparation()
+        .clone();
+    assert_eq!((prep.mode.as_str(), prep.rows), ("sparse", 41));
+}
+
 #[test]
 fn sparse_tables_for_stacks() {
     let p = "stack-24".parse::<ModelSpec>().unwrap().generate();

@@ -44,19 +44,16 @@ struct Seen {
     last: Option<Agent>,
 }
 
-/// One suggestion as shown: its content and its identifiers.
-#[derive(Clone, Debug)]
-struct Shown {
-    content: (usize, usize, u64, bool, u64),
-    id: Symbol,
-    triples: Vec<(Symbol, Symbol, Symbol)>,
-}
-
 /// The planner's state in one run.
 pub(crate) struct Advisor {
     link: PlannerLink,
     seen: Option<Seen>,
-    shown: Vec<Shown>,
+    /// Per component: the identifiers of its suggestion and of the suggestion's position,
+    /// made when the component is first suggested and kept, so that a suggestion that
+    /// stays changes only the values that change.
+    ids: Vec<Option<(Symbol, Symbol)>>,
+    /// The suggestions' WMEs as (identifier, attribute, value).
+    shown: Vec<Triple>,
     infeasible: Vec<usize>,
     plan: Option<Plan>,
     /// Time in queries (and in the feasibility check).
@@ -72,6 +69,7 @@ impl Advisor {
         Advisor {
             link,
             seen: None,
+            ids: Vec::new(),
             shown: Vec::new(),
             infeasible: Vec::new(),
             plan: None,
@@ -153,42 +151,32 @@ impl Advisor {
         true
     }
 
-    /// New identifiers for changed suggestions; unchanged ones keep theirs.
+    /// The WMEs of the suggestions.
     fn show(&mut self, agent: &mut Kernel, plan: &Plan, shape: &Shape<'_>) {
         let best = plan.suggestions.first().map_or(0.0, |s| s.cost);
-        let old = std::mem::take(&mut self.shown);
+        self.ids.resize(shape.comp.len(), None);
+        self.shown.clear();
+        let attr = |agent: &mut Kernel, a: &str| agent.syms.str(a);
         for s in &plan.suggestions {
             let c = s.component.index();
-            let delta = s.cost - best;
-            let content = (c, s.rank, s.cost.to_bits(), s.manual, delta.to_bits());
-            if let Some(o) = old.iter().find(|o| o.content == content) {
-                self.shown.push(o.clone());
-                continue;
-            }
-            let g = agent.new_input_id('A');
-            let v = agent.new_input_id('V');
-            let mut t = Vec::new();
-            let mut put = |id: Symbol, a: &str, val: Symbol| t.push((id, agent.syms.str(a), val));
-            let yes_no = |b: bool| if b { "yes" } else { "no" };
-            put(g, "component", shape.comp[c]);
-            put(g, "position", v);
-            put(g, "cost", Symbol::float(s.cost));
-            put(g, "delta", Symbol::float(delta));
-            put(g, "rank", Symbol::Int(s.rank as i64));
-            put(g, "progress", Symbol::Int(s.progress as i64));
+            let (g, v) = *self.ids[c]
+                .get_or_insert_with(|| (agent.new_input_id('A'), agent.new_input_id('V')));
             let p = shape.positions[c];
-            put(v, "x", Symbol::float(p[0]));
-            put(v, "y", Symbol::float(p[1]));
-            put(v, "z", Symbol::float(p[2]));
             let name = agent.syms.str(&s.name);
-            let manual = agent.syms.str(yes_no(s.manual));
-            t.push((g, agent.syms.str("name"), name));
-            t.push((g, agent.syms.str("manual"), manual));
-            self.shown.push(Shown {
-                content,
-                id: g,
-                triples: t,
-            });
+            let manual = agent.syms.str(if s.manual { "yes" } else { "no" });
+            let t = [
+                (g, attr(agent, "component"), shape.comp[c]),
+                (g, attr(agent, "name"), name),
+                (g, attr(agent, "position"), v),
+                (v, attr(agent, "x"), Symbol::float(p[0])),
+                (v, attr(agent, "y"), Symbol::float(p[1])),
+                (v, attr(agent, "z"), Symbol::float(p[2])),
+                (g, attr(agent, "cost"), Symbol::float(s.cost)),
+                (g, attr(agent, "delta"), Symbol::float(s.cost - best)),
+                (g, attr(agent, "rank"), Symbol::Int(s.rank as i64)),
+                (g, attr(agent, "manual"), manual),
+            ];
+            self.shown.extend(t);
         }
     }
 
@@ -196,10 +184,13 @@ impl Advisor {
     pub fn triples(&self, agent: &mut Kernel, root: Symbol, shape: &Shape<'_>) -> Vec<Triple> {
         let mut out = Vec::new();
         let a = agent.syms.str("suggestion");
-        for s in &self.shown {
-            out.push((root, a, s.id));
-            out.extend(s.triples.iter().copied());
+        let c = agent.syms.str("component");
+        for t in &self.shown {
+            if t.1 == c {
+                out.push((root, a, t.0));
+            }
         }
+        out.extend(self.shown.iter().copied());
         let a = agent.syms.str("infeasible");
         for &c in &self.infeasible {
             out.push((root, a, shape.comp[c]));

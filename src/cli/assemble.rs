@@ -60,7 +60,7 @@ pub struct PlannerArgs {
     #[arg(long, default_value_t = 5)]
     pub k: usize,
     /// Reject suggestions costing more than this above the best one.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub planner_threshold: Option<f64>,
     /// Planning criteria: a built-in name (basic, scenario-1, scenario-2, human-robot,
     /// strategies) or a TOML file; default: the levels file's choice for the levels.

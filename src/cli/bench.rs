@@ -28,7 +28,11 @@ pub fn run(args: &BenchArgs) -> ExitCode {
             "lang" => crate::lang::bench::run(),
             "rete" => crate::rete::bench::run(),
             "kernel" => crate::kernel::bench::run(),
-            "planner" => crate::planner::bench::run(),
+            "planner" => {
+                let mut rows = crate::planner::bench::run();
+                rows.extend(crate::cell::bench::planner_rows());
+                rows
+            }
             "cell" => crate::cell::bench::run(),
             _ => crate::hrta::bench::run(),
         };

@@ -250,6 +250,12 @@ fn prepare<S: StateSet>(
             }
         } else if dense_fits {
             PrepMode::Dense
+        } else if m.ground_count() >= 64
+            || (1u64 << m.ground_count()).saturating_mul(per_sparse) > options.memory_budget
+        {
+            // the subsets of the ground components alone overflow the budget: do not
+            // enumerate the support-closed states only to find out
+            PrepMode::Heuristic
         } else {
             PrepMode::Sparse
         };

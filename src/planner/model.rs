@@ -223,6 +223,12 @@ impl<S: StateSet> StepModel<S> {
             .all(|&(i, sup)| !s.contains(i) || sup.is_subset(s))
     }
 
+    /// Components on the ground (no bottom neighbours): every subset of them is a
+    /// support-closed state, so there are at least 2^this many.
+    pub fn ground_count(&self) -> u32 {
+        self.ground.count()
+    }
+
     /// The bottom neighbours of component `c`.
     pub fn support_of(&self, c: usize) -> S {
         self.support[c]
