@@ -405,3 +405,45 @@ fn availability_reaches_the_planner() {
     assert!(!d.suggestions.is_empty());
     assert_ne!(d.suggestions[0].component, "c4", "{d:?}");
 }
+
+/// The levels file picks the planner's criteria: the entry naming the most chosen levels;
+/// an entry naming an unknown level is an error with the file and the name.
+#[test]
+fn levels_file_chooses_the_criteria() {
+    let lv = Levels::embedded();
+    let pick = |names: &[&str]| {
+        let names: Vec<String> = names.iter().map(|s| s.to_string()).collect();
+        lv.criteria_for(&names)
+    };
+    let b = |n: &str| Some(CriteriaSource::Builtin(n.into()));
+    assert_eq!(pick(&["basic"]), b("basic"));
+    assert_eq!(pick(&["basic", "gripper"]), b("basic"));
+    assert_eq!(pick(&["basic", "adjacency", "planner"]), b("scenario-1"));
+    assert_eq!(
+        pick(&["basic", "adjacency", "gripper", "mtm"]),
+        b("scenario-2")
+    );
+    assert_eq!(pick(&["mtm"]), None);
+    let dir = std::env::temp_dir().join(format!("cognicell-levels-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("levels.toml");
+    std::fs::write(
+        &file,
+        "[[level]]\nname = \"basic\"\nfiles = [\"basic.soar\"]\n\n[[criteria]]\nwhen = [\"basic\", \"wings\"]\ncriteria = \"mine.toml\"\n",
+    )
+    .unwrap();
+    let e = Levels::from_file(&file).unwrap_err().to_string();
+    assert!(e.contains("levels.toml") && e.contains("`wings`"), "{e}");
+    std::fs::write(
+        &file,
+        "[[level]]\nname = \"basic\"\nfiles = [\"basic.soar\"]\n\n[[criteria]]\nwhen = [\"basic\"]\ncriteria = \"mine.toml\"\n",
+    )
+    .unwrap();
+    let own = Levels::from_file(&file).unwrap();
+    assert_eq!(
+        own.criteria_for(&["basic".to_string()]),
+        Some(CriteriaSource::File(dir.join("mine.toml")))
+    );
+    assert!(own.planner_level().is_none());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -16,6 +16,9 @@
 //!   states otherwise) or, when they do not fit, a pattern-database lower bound.
 //!   [`Planner::suggest`] runs the modified A*Prune from the current state and returns one
 //!   [`Suggestion`] per distinct first step, ranked by reachable progress, then cost.
+//!   [`Planner::infeasible_steps`] names the next steps it rules out (a hard criterion
+//!   forbids them, or every continuation after them provably falls short of the best).
+//!   The cell shows both on the input link (`cell::advice`, `rules/planner.soar`).
 //! - [`brute::best_per_first_step`] enumerates every sequence; the tests compare the
 //!   planner against it.
 //!
