@@ -250,6 +250,12 @@ fn prepare<S: StateSet>(
             }
         } else if dense_fits {
             PrepMode::Dense
+        } else if m.ground_count() >= 64
+            || (1u64 << m.ground_count()).saturating_mul(per_sparse) > options.memory_budget
+        {
+            // the subsets of the ground components alone overflow the budget: do not
+            // enumerate the support-closed states only to find out
+            PrepMode::Heuristic
         } else {
             PrepMode::Sparse
         };
@@ -509,6 +515,49 @@ impl Planner {
             exact: outcome.exact && outcome.found.iter().all(|f| f.exact),
             seconds: start.elapsed().as_secs_f64(),
         })
+    }
+
+    /// The next steps the planner rules out from `built`: unplaced components whose bottom
+    /// neighbours are placed but which a hard criterion forbids now, or after which every
+    /// continuation provably leaves more components unplaced than the best continuation of
+    /// `plan` (the answer to a query from `built`) does. With exact tables "provably" is
+    /// exact; with the pattern database it uses the lower bound, so it never rules out a
+    /// step that could do as well. Ascending by component.
+    pub fn infeasible_steps(
+        &self,
+        built: &ComponentSet,
+        plan: &Plan,
+    ) -> Result<Vec<ComponentId>, PlanError> {
+        self.check_built(built)?;
+        let n = self.len() as u64;
+        let target = plan
+            .suggestions
+            .iter()
+            .map(|s| n - s.final_progress as u64)
+            .min();
+        Ok(with_core!(&self.inner, core => {
+            let m = &core.model;
+            let s = built.to_state();
+            let scale = m.deficit_scale();
+            let mut out = Vec::new();
+            m.candidates(s).for_each(|c| {
+                let ruled_out = match m.rate(s, c) {
+                    None => true,
+                    Some(r) => target.is_some_and(|t| {
+                        let next = s.with(c);
+                        let key = match &core.store {
+                            Store::Exact(tab) => tab.key(next, Some(r.agent)),
+                            Store::Heuristic(p) => Some(p.key(next)),
+                        };
+                        key.is_some_and(|k| k / scale > t)
+                    }),
+                };
+                if ruled_out {
+                    out.push(ComponentId(c as u32));
+                }
+            });
+            out
+        }))
     }
 
     /// Rate one step: `None` when a hard criterion forbids it, it is already placed or not
