@@ -131,6 +131,8 @@ pub(super) struct Inst {
     pub(super) level: u32,
     pub(super) prefs: Vec<PrefId>,
     pub(super) o: bool,
+    /// Already explored by a goal dependency set (Soar's `GDS_evaluated_already`).
+    pub(super) gds_done: bool,
 }
 
 /// The evaluated fields of a preference an action makes: id, attribute, value, referent.
@@ -161,8 +163,9 @@ pub(super) struct Goal {
     /// `^item-count` and `^non-numeric*` WMEs.
     pub(super) counts: Vec<WmeId>,
     /// The goal dependency set: timetags of superstate WMEs that the state's o-supported
-    /// WMEs depend on. Removing one removes the state (Soar 9.6's GDS).
-    pub(super) gds: std::collections::HashSet<u64>,
+    /// WMEs depend on. Removing one removes the state (Soar 9.6's GDS). As in Soar 9.6,
+    /// it is made by the first o-supported WME of the state and only then elaborated.
+    pub(super) gds: Option<std::collections::HashSet<u64>>,
 }
 
 /// Well-known symbols.
@@ -224,8 +227,14 @@ pub struct Agent {
     pub(super) changes: Vec<MatchChange>,
     /// The goal stack outgrew `max-goal-depth`.
     pub(super) goal_depth_exceeded: bool,
-    /// Justified results by the timetags of the WMEs they depend on.
-    pub(super) justified_by: FxMap<u64, Vec<PrefId>>,
+    /// Justifications made while firing, to assert with the instantiations that fired.
+    pub(super) new_justifications: Vec<u64>,
+    /// Justifications (instantiation keys) by the timetags of their grounds.
+    pub(super) justified_by: FxMap<u64, Vec<u64>>,
+    /// What substate instantiations matched, for backtracing (see `results.rs`).
+    pub(super) records: FxMap<u64, super::results::Record>,
+    /// The slots of each identifier.
+    pub(super) slots_of: FxMap<Symbol, Vec<usize>>,
     /// Whole decision cycles completed (through the output phase).
     pub(super) cycles: u64,
     /// Warnings produced while running (bad RHS calls, max elaborations).
@@ -278,6 +287,9 @@ impl Agent {
             changes: Vec::new(),
             goal_depth_exceeded: false,
             justified_by: FxMap::default(),
+            records: FxMap::default(),
+            new_justifications: Vec::new(),
+            slots_of: FxMap::default(),
             cycles: 0,
             warnings: Vec::new(),
         };
@@ -513,36 +525,19 @@ impl Agent {
                 self.take_matches();
             }
             let removes = std::mem::take(&mut self.remove_buffer);
-            let mut invalid: Option<usize> = None;
             for w in removes.into_iter().rev() {
                 let Some(wme) = self.wm.get(w) else { continue };
                 let tt = wme.timetag;
+                // A justification whose ground goes retracts (at its goal's level).
                 if let Some(deps) = self.justified_by.remove(&tt) {
-                    for pid in deps {
-                        let live = self.prefs[pid.0 as usize].as_ref().is_some_and(|p| {
-                            p.justification.as_ref().is_some_and(|j| j.contains(&tt))
-                        });
-                        if live {
-                            if self.pref(pid).in_tm {
-                                self.remove_pref_from_tm(pid);
-                            }
-                            if self
-                                .pref(pid)
-                                .inst
-                                .is_none_or(|i| !self.insts.contains_key(&i.0))
-                            {
-                                self.free_pref(pid);
-                            } else {
-                                self.prefs[pid.0 as usize]
-                                    .as_mut()
-                                    .expect("live")
-                                    .justification = None;
+                    for k in deps {
+                        if let Some(i) = self.insts.get(&k) {
+                            let level = i.level;
+                            if !self.retractions.iter().any(|r| r.0 == k) {
+                                self.retractions.push((k, level));
                             }
                         }
                     }
-                }
-                if let Some(g) = (1..self.goals.len()).find(|g| self.goals[*g].gds.contains(&tt)) {
-                    invalid = Some(invalid.map_or(g, |x| x.min(g)));
                 }
                 if self.tracer.wants(4) {
                     let e = Event::Wme {
@@ -559,92 +554,119 @@ impl Agent {
                 self.wm.remove(w);
                 self.stats.wme_removals += 1;
             }
-            // A WME of a goal dependency set went away: that state and all below it go.
-            if let Some(g) = invalid
-                && g < self.goals.len()
-            {
-                self.remove_goals_from(g);
-            }
         }
         self.stats.max_wm_size = self.stats.max_wm_size.max(self.wm.len());
     }
 
-    /// The superstate WMEs (timetags) a token at goal `level` depends on: its own WMEs
-    /// above the level, and, through local WMEs, those of the instantiations that made them
-    /// (a justification, as Soar builds for results when it does not learn).
-    pub(super) fn backtrace(&self, token: &[WmeId], level: u32) -> Box<[u64]> {
-        let mut out = std::collections::BTreeSet::new();
-        let mut stack: Vec<WmeId> = token.to_vec();
-        let mut seen_insts = std::collections::HashSet::new();
-        let mut seen_wmes = std::collections::HashSet::new();
-        while let Some(w) = stack.pop() {
-            if !seen_wmes.insert(w) {
-                continue;
-            }
-            let Some(wme) = self.wm.get(w) else { continue };
-            let l = self.level_of(wme.id);
-            if l != 0 && l < level {
-                out.insert(wme.timetag);
-                continue;
-            }
-            let Some(&s) = self.slot_index.get(&(wme.id, wme.attr)) else {
-                continue;
-            };
-            for list in &self.slots[s].lists {
-                for p in list {
-                    let p = self.pref(*p);
-                    if p.value == wme.value
-                        && let Some(i) = p.inst
-                        && seen_insts.insert(i.0)
-                        && let Some(inst) = self.insts.get(&i.0)
-                    {
-                        stack.extend(inst.token.iter().copied());
-                    }
-                }
-            }
-        }
-        out.into_iter().collect()
-    }
-
-    /// Add to the GDS of the state at `level` the superstate WMEs that instantiation `key`
-    /// tested, following local i-supported WMEs back to what they were made from
-    /// (Soar's `elaborate_gds`).
-    pub(super) fn elaborate_gds(&mut self, key: u64, level: u32) {
-        let g = level as usize - 1;
-        if g == 0 || g >= self.goals.len() {
+    /// A WME was added to a non-context slot on the strength of preference `cand`: if it
+    /// is o-supported and made in a substate whose goal dependency set does not exist yet,
+    /// make that set and fill it with the superstate WMEs the WME depends on (Soar 9.6's
+    /// `decide_non_context_slot` and `elaborate_gds`; later o-supported WMEs of the same
+    /// state leave the set as it is, as in Soar 9.6).
+    pub(super) fn gds_for_new_wme(&mut self, s: usize, cand: PrefId) {
+        let p = self.pref(cand);
+        if !p.o_supported || p.level <= 1 {
             return;
         }
-        let mut stack = vec![key];
-        let mut seen = std::collections::HashSet::new();
-        while let Some(k) = stack.pop() {
-            if !seen.insert(k) {
-                continue;
+        let level = p.level;
+        let g = level as usize - 1;
+        if g >= self.goals.len() || self.goals[g].gds.is_some() {
+            return;
+        }
+        self.goals[g].gds = Some(Default::default());
+        // The candidate and the acceptable preferences after it, from the same level.
+        let list = self.slots[s].of(PrefType::Acceptable);
+        let at = list.iter().position(|q| *q == cand).unwrap_or(0);
+        let mut roots = Vec::new();
+        for q in list[at..].iter() {
+            let q = self.pref(*q);
+            if q.level == level
+                && let Some(i) = q.inst
+                && let Some(inst) = self.insts.get(&i.0)
+                && !inst.gds_done
+                && !roots.contains(&i.0)
+            {
+                roots.push(i.0);
             }
+        }
+        for k in &roots {
+            self.insts.get_mut(k).expect("inst").gds_done = true;
+        }
+        self.elaborate_gds(roots, g);
+    }
+
+    /// Soar's `elaborate_gds`: add to goal `g`'s dependency set the superstate WMEs the
+    /// instantiations `stack` tested, following local i-supported WMEs back to the
+    /// instantiations that made them.
+    fn elaborate_gds(&mut self, mut stack: Vec<u64>, g: usize) {
+        while let Some(k) = stack.pop() {
             let Some(inst) = self.insts.get(&k) else {
                 continue;
             };
-            for w in inst.token.iter() {
+            let level = inst.level;
+            let token = inst.token.clone();
+            for w in token.iter() {
                 let Some(wme) = self.wm.get(*w) else { continue };
-                let l = self.level_of(wme.id);
-                if l != 0 && l < level {
-                    self.goals[g].gds.insert(wme.timetag);
-                } else if l == level
-                    && let Some(&s) = self.slot_index.get(&(wme.id, wme.attr))
-                {
-                    for list in &self.slots[s].lists {
-                        for p in list {
-                            let p = self.pref(*p);
-                            if p.value == wme.value
-                                && !p.o_supported
-                                && let Some(i) = p.inst
-                            {
-                                stack.push(i.0);
-                            }
+                let (tt, id, attr, value) = (wme.timetag, wme.id, wme.attr, wme.value);
+                let wl = self.level_of(id);
+                let pref = self.supporting_pref(*w, level);
+                if pref.is_none() || wl < level {
+                    if wl != 0 && wl < self.goals[g].level {
+                        self.goals[g].gds.get_or_insert_default().insert(tt);
+                    }
+                    continue;
+                }
+                let pref = pref.expect("pref");
+                if self.pref(pref).o_supported || level == 1 {
+                    continue;
+                }
+                let Some(&s) = self.slot_index.get(&(id, attr)) else {
+                    continue;
+                };
+                let cands: Vec<(u64, u32)> = self.slots[s]
+                    .of(PrefType::Acceptable)
+                    .iter()
+                    .map(|q| self.pref(*q))
+                    .filter(|q| q.value == value)
+                    .filter_map(|q| q.inst.map(|i| (i.0, q.level)))
+                    .collect();
+                for (i, l) in cands {
+                    if let Some(inst) = self.insts.get_mut(&i)
+                        && !inst.gds_done
+                    {
+                        inst.gds_done = true;
+                        if l <= level {
+                            stack.push(i);
                         }
                     }
                 }
             }
         }
+    }
+
+    /// A WME of a non-context slot (or an input WME) is about to go: if it is in the goal
+    /// dependency set of a state, remove that state and all below it (Soar's
+    /// `gds_invalid_so_remove_goal`), and have the state above decide again.
+    pub(super) fn gds_check_removal(&mut self, w: WmeId) {
+        let Some(wme) = self.wm.get(w) else { return };
+        let tt = wme.timetag;
+        let Some(g) = (1..self.goals.len())
+            .find(|g| self.goals[*g].gds.as_ref().is_some_and(|s| s.contains(&tt)))
+        else {
+            return;
+        };
+        let above = self.goals[g - 1].level;
+        let highest = match self.highest_changed {
+            Some(h) if h < self.goals[g].level => h,
+            Some(_) => above,
+            None => {
+                let s = self.goals[g - 1].slot;
+                self.slots[s].changed = true;
+                above
+            }
+        };
+        self.remove_goals_from(g);
+        self.highest_changed = Some(highest);
     }
 
     /// Text of a WME, `(S1 ^name hanoi)`.
@@ -668,6 +690,7 @@ impl Agent {
 
     /// Remove a WME added with [`Agent::add_input`].
     pub fn remove_input(&mut self, w: WmeId) {
+        self.gds_check_removal(w);
         self.wm_remove(w);
         self.flush_wm();
     }
@@ -873,6 +896,9 @@ impl Agent {
         b.resize(prod.nvars, None);
         let key = self.next_inst;
         self.next_inst += 1;
+        if p.level > 1 {
+            self.make_record(key, &p.token, p.level);
+        }
         let mut out = String::new();
         let mut made = Vec::new();
         for a in &prod.actions {
@@ -921,14 +947,7 @@ impl Agent {
                             if ty.is_binary() && rf.is_none() {
                                 continue;
                             }
-                            // A preference on a superstate's structure is a result: it
-                            // belongs to the superstate's level and outlives the substate.
-                            let id_level = self.level_of(idv);
-                            let level = if id_level != 0 && id_level < p.level {
-                                id_level
-                            } else {
-                                p.level
-                            };
+                            let level = p.level;
                             let pid = self.alloc_pref(Pref {
                                 ty,
                                 id: idv,
@@ -940,18 +959,8 @@ impl Agent {
                                 level,
                                 production: prod_idx,
                                 in_tm: false,
-                                justification: None,
+                                origin: (p.level > 1).then_some(key),
                             });
-                            if level < p.level && !p.o {
-                                let j = self.backtrace(&p.token, p.level);
-                                for tt in j.iter() {
-                                    self.justified_by.entry(*tt).or_default().push(pid);
-                                }
-                                self.prefs[pid.0 as usize]
-                                    .as_mut()
-                                    .expect("live")
-                                    .justification = Some(j);
-                            }
                             made.push(pid);
                         }
                         Ok(None) => {}
@@ -985,6 +994,10 @@ impl Agent {
         prod.firings += 1;
         self.prods[prod_idx] = Some(prod);
         self.inst_by_token.insert((p.rule, p.key.clone()), key);
+        let level = p.level;
+        if level > 1 {
+            self.records.get_mut(&key).expect("record").refs += made.len() as u32;
+        }
         self.insts.insert(
             key,
             Inst {
@@ -992,11 +1005,27 @@ impl Agent {
                 rule: p.rule,
                 token: p.token,
                 key: p.key,
-                level: p.level,
-                prefs: made,
+                level,
+                prefs: made.clone(),
                 o: p.o,
+                gds_done: false,
             },
         );
+        if level > 1 {
+            // Results, and bottom-up: a justification below the top returns its own.
+            let mut j = self.learn(key, level, &made);
+            self.drop_record_if_unused(key);
+            while let Some(k) = j {
+                self.new_justifications.push(k);
+                let inst = &self.insts[&k];
+                let (jl, clones) = (inst.level, inst.prefs.clone());
+                j = if jl > 1 {
+                    self.learn(k, jl, &clones)
+                } else {
+                    None
+                };
+            }
+        }
         key
     }
 
@@ -1023,8 +1052,11 @@ impl Agent {
     }
 
     pub(super) fn free_pref(&mut self, id: PrefId) {
-        if self.prefs[id.0 as usize].take().is_some() {
+        if let Some(p) = self.prefs[id.0 as usize].take() {
             self.free_prefs.push(id.0);
+            if let Some(o) = p.origin {
+                self.release_record(o);
+            }
         }
     }
 
@@ -1036,9 +1068,11 @@ impl Agent {
         let Some(inst) = self.insts.remove(&key) else {
             return;
         };
-        self.inst_by_token.remove(&(inst.rule, inst.key.clone()));
+        if inst.prod != super::results::JUSTIFICATION {
+            self.inst_by_token.remove(&(inst.rule, inst.key.clone()));
+        }
         if self.tracer.wants(3)
-            && let Some(p) = self.prods[inst.prod].as_ref()
+            && let Some(Some(p)) = self.prods.get(inst.prod)
         {
             let e = Event::Firing {
                 production: p.name.clone(),
@@ -1055,7 +1089,7 @@ impl Agent {
             if p.inst != Some(InstId(key)) {
                 continue;
             }
-            if (p.o_supported || p.justification.is_some()) && p.in_tm {
+            if p.o_supported && p.in_tm {
                 self.prefs[pid.0 as usize].as_mut().expect("live").inst = None;
                 continue;
             }
@@ -1074,6 +1108,7 @@ impl Agent {
         self.slots.push(Slot::new(id, attr, context));
         let s = self.slots.len() - 1;
         self.slot_index.insert((id, attr), s);
+        self.slots_of.entry(id).or_default().push(s);
         s
     }
 
@@ -1223,38 +1258,31 @@ impl Agent {
                 continue;
             }
             self.slots[s].changed = false;
-            let wanted: Vec<Symbol> = non_context_values(&self.slots[s], &self.prefs)
+            let wanted: Vec<(Symbol, PrefId)> = non_context_values(&self.slots[s], &self.prefs)
                 .iter()
-                .map(|p| self.pref(*p).value)
+                .map(|p| (self.pref(*p).value, *p))
                 .collect();
-            let wanted_set: std::collections::HashSet<Symbol> = wanted.iter().copied().collect();
+            let wanted_set: std::collections::HashSet<Symbol> =
+                wanted.iter().map(|(v, _)| *v).collect();
             let existing = std::mem::take(&mut self.slots[s].wmes);
             let mut kept = Vec::with_capacity(existing.len());
             for (v, w) in existing {
                 if wanted_set.contains(&v) {
                     kept.push((v, w));
                 } else {
+                    self.gds_check_removal(w);
                     self.wm_remove(w);
                 }
             }
             let have: std::collections::HashSet<Symbol> = kept.iter().map(|(v, _)| *v).collect();
             self.slots[s].wmes = kept;
             let (id, attr) = (self.slots[s].id, self.slots[s].attr);
-            for v in wanted {
+            for (v, cand) in wanted {
                 if !have.contains(&v) {
                     let w = self.wm_add(id, attr, v, false);
                     self.slots[s].wmes.insert(0, (v, w));
-                    // An o-supported WME made in a substate: record what it depends on.
-                    let support: Vec<(u64, u32)> = self.slots[s]
-                        .of(PrefType::Acceptable)
-                        .iter()
-                        .map(|p| self.pref(*p))
-                        .filter(|p| p.value == v && p.o_supported && p.level > 1)
-                        .filter_map(|p| p.inst.map(|i| (i.0, p.level)))
-                        .collect();
-                    for (k, level) in support {
-                        self.elaborate_gds(k, level);
-                    }
+                    // An o-supported WME made in a substate: its goal dependency set.
+                    self.gds_for_new_wme(s, cand);
                 }
             }
         }

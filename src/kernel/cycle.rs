@@ -468,6 +468,7 @@ impl Agent {
                 if g == highest || self.may_fire_below(p, change_level) {
                     let p: Pending = self.pending.remove(i);
                     fired.push(self.fire(p));
+                    fired.append(&mut self.new_justifications);
                 }
             }
             if any && level > next_change_level {

@@ -16,6 +16,7 @@ pub mod exploration;
 pub mod load;
 pub mod prefs;
 pub mod production;
+mod results;
 pub mod rhs;
 
 pub use agent::{Agent, Known, Phase, Settings, Stats, StopReason};

@@ -39,9 +39,9 @@ pub struct Pref {
     pub production: usize,
     /// Whether it is in preference memory.
     pub in_tm: bool,
-    /// For an i-supported result: the timetags of the superstate WMEs it was derived from
-    /// (its justification). It stays while they all do, independent of the substate.
-    pub justification: Option<Box<[u64]>>,
+    /// The record of the substate instantiation (or justification) that made it, for
+    /// backtracing; it outlives the instantiation's retraction (see `results.rs`).
+    pub origin: Option<u64>,
 }
 
 /// All preferences and WMEs for one `(id ^attr)`.

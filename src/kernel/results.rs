@@ -1,0 +1,427 @@
+//! Results and justifications, as Soar 9.6 makes them when it does not learn
+//! (`ebc_build.cpp`, `ebc_backtrace.cpp`, `instantiation.cpp`).
+//!
+//! An instantiation in a substate whose preferences reach a superstate's structure returns
+//! results: those preferences and, through identifiers still local to the substate, every
+//! preference on the structure they link in (the transitive closure of Soar's
+//! `add_results_if_needed`). Backtracing through the instantiations that made the results
+//! (and, through local WMEs, those that made what they tested) collects the *grounds*: the
+//! superstate WMEs they depended on. The justification is an instantiation at the level of
+//! the deepest goal among the grounds; it holds a copy (Soar's *clone*) of every result.
+//! Its support is computed from the grounds as for any instantiation: o-support when they
+//! test the operator of that goal (and the results do not elaborate that operator), unless
+//! the instantiation that fired proposed an operator. An i-supported justification retracts
+//! when one of its grounds leaves working memory; an o-supported one leaves its clones.
+//!
+//! To backtrace after the instantiations themselves are gone, each substate instantiation
+//! keeps a [`Record`] of the WMEs it matched and, for the local ones, the record of the
+//! instantiation whose preference supported it; records are reference-counted by the
+//! preferences and records that point at them.
+
+use super::agent::{Agent, Inst};
+use super::prefs::{InstId, Pref, PrefId};
+use super::production::PrefType;
+use crate::rete::RuleId;
+use crate::wm::{Symbol, WmeId};
+
+/// The production index of a justification's instantiation (it has no production).
+pub(super) const JUSTIFICATION: usize = usize::MAX;
+
+/// A WME an instantiation matched, as backtracing needs it after the WME is gone.
+#[derive(Clone, Debug)]
+pub(super) struct Cond {
+    pub(super) timetag: u64,
+    pub(super) wme: WmeId,
+    pub(super) id: Symbol,
+    pub(super) attr: Symbol,
+    pub(super) value: Symbol,
+    pub(super) acceptable: bool,
+    /// For a WME local to the instantiation's goal: the record of the instantiation whose
+    /// preference supported it (none for architectural WMEs).
+    pub(super) trace: Option<u64>,
+}
+
+/// What an instantiation at a substate matched (Soar keeps the instantiation itself).
+#[derive(Clone, Debug)]
+pub(super) struct Record {
+    pub(super) conds: Box<[Cond]>,
+    /// Preferences (`Pref::origin`) and records (`Cond::trace`) pointing here.
+    pub(super) refs: u32,
+}
+
+impl Agent {
+    /// The preference a WME stands on, as Soar's `wme->preference`: for a slot's WME the
+    /// first acceptable (or require) preference for its value, the one at `level` if any.
+    pub(super) fn supporting_pref(&self, w: WmeId, level: u32) -> Option<PrefId> {
+        let wme = self.wm.get(w)?;
+        let &s = self.slot_index.get(&(wme.id, wme.attr))?;
+        let slot = &self.slots[s];
+        let mut first = None;
+        for t in [PrefType::Require, PrefType::Acceptable] {
+            for p in slot.of(t) {
+                let q = self.pref(*p);
+                if q.value != wme.value {
+                    continue;
+                }
+                if q.level == level {
+                    return Some(*p);
+                }
+                first.get_or_insert(*p);
+            }
+        }
+        first
+    }
+
+    /// Record what an instantiation at a substate matched; returns whether it was kept.
+    pub(super) fn make_record(&mut self, key: u64, token: &[WmeId], level: u32) {
+        let mut conds = Vec::with_capacity(token.len());
+        for &w in token {
+            let Some(wme) = self.wm.get(w) else { continue };
+            let (id, attr, value, acceptable, timetag) =
+                (wme.id, wme.attr, wme.value, wme.acceptable, wme.timetag);
+            // Soar keeps `wme->preference` for every condition: a WME above the goal now
+            // may be local to the goal of a justification made later (bottom-up).
+            let _ = level;
+            let trace = self
+                .supporting_pref(w, self.level_of(id))
+                .and_then(|p| self.pref(p).origin)
+                .filter(|o| self.records.contains_key(o));
+            if let Some(t) = trace {
+                self.records.get_mut(&t).expect("record").refs += 1;
+            }
+            conds.push(Cond {
+                timetag,
+                wme: w,
+                id,
+                attr,
+                value,
+                acceptable,
+                trace,
+            });
+        }
+        self.records.insert(
+            key,
+            Record {
+                conds: conds.into_boxed_slice(),
+                refs: 0,
+            },
+        );
+    }
+
+    /// Drop one reference to a record, freeing it (and what only it held) at zero.
+    pub(super) fn release_record(&mut self, key: u64) {
+        let mut stack = vec![key];
+        while let Some(k) = stack.pop() {
+            let Some(r) = self.records.get_mut(&k) else {
+                continue;
+            };
+            r.refs = r.refs.saturating_sub(1);
+            if r.refs == 0 {
+                let r = self.records.remove(&k).expect("record");
+                stack.extend(r.conds.iter().filter_map(|c| c.trace));
+            }
+        }
+    }
+
+    /// Free a record nothing points at (an instantiation that made no preference).
+    pub(super) fn drop_record_if_unused(&mut self, key: u64) {
+        if self.records.get(&key).is_some_and(|r| r.refs == 0) {
+            let r = self.records.remove(&key).expect("record");
+            for t in r.conds.iter().filter_map(|c| c.trace) {
+                self.release_record(t);
+            }
+        }
+    }
+
+    /// Soar's `get_results_for_instantiation`: the preferences of instantiation `key`
+    /// (matched at `level`, made `made`) that are results, in the order Soar finds them.
+    fn find_results(&self, level: u32, made: &[PrefId]) -> Vec<PrefId> {
+        let mut results: Vec<PrefId> = Vec::new();
+        let mut seen_ids = std::collections::HashSet::new();
+        let mut work: Vec<Work> = Vec::new();
+        // Soar walks `preferences_generated`, newest first.
+        for pid in made.iter().rev() {
+            let l = self.level_of(self.pref(*pid).id);
+            if l != 0 && l < level {
+                work.push(Work::Pref(*pid));
+                self.drain_results(level, made, &mut work, &mut results, &mut seen_ids);
+            }
+        }
+        results
+    }
+
+    fn drain_results(
+        &self,
+        level: u32,
+        made: &[PrefId],
+        work: &mut Vec<Work>,
+        results: &mut Vec<PrefId>,
+        seen_ids: &mut std::collections::HashSet<Symbol>,
+    ) {
+        // Depth first, in Soar's recursion order: a stack of pending steps.
+        while let Some(step) = work.pop() {
+            match step {
+                Work::Pref(pid) => {
+                    let p = self.pref(pid);
+                    let equivalent = |q: &Pref| {
+                        q.id == p.id
+                            && q.attr == p.attr
+                            && q.value == p.value
+                            && q.ty == p.ty
+                            && (!p.ty.is_binary() || q.referent == p.referent)
+                    };
+                    if results.iter().any(|r| equivalent(self.pref(*r))) {
+                        continue;
+                    }
+                    let pid =
+                        if p.level == level {
+                            pid
+                        } else {
+                            // A clone at the instantiation's level, if there is one.
+                            let Some(&s) = self.slot_index.get(&(p.id, p.attr)) else {
+                                continue;
+                            };
+                            match self.slots[s].of(p.ty).iter().find(|q| {
+                                self.pref(**q).level == level && equivalent(self.pref(**q))
+                            }) {
+                                Some(c) => *c,
+                                None => continue,
+                            }
+                        };
+                    results.push(pid);
+                    let p = self.pref(pid);
+                    if p.ty.is_binary()
+                        && let Some(r) = p.referent
+                    {
+                        work.push(Work::Sym(r));
+                    }
+                    work.push(Work::Sym(p.value));
+                }
+                Work::Sym(sym) => {
+                    if !sym.is_id() || self.level_of(sym) < level || !seen_ids.insert(sym) {
+                        continue;
+                    }
+                    // Steps run in reverse push order: push the tail first.
+                    let mut steps: Vec<Work> = Vec::new();
+                    if let Some(slots) = self.slots_of.get(&sym) {
+                        for &s in slots {
+                            let slot = &self.slots[s];
+                            for list in &slot.lists {
+                                for q in list {
+                                    steps.push(Work::Pref(*q));
+                                }
+                            }
+                            for (v, _) in &slot.wmes {
+                                steps.push(Work::Sym(*v));
+                            }
+                        }
+                    }
+                    for q in made.iter().rev() {
+                        if self.pref(*q).id == sym {
+                            steps.push(Work::Pref(*q));
+                        }
+                    }
+                    work.extend(steps.into_iter().rev());
+                }
+            }
+        }
+    }
+
+    /// Backtrace from the results' instantiations to the grounds: WMEs whose identifier
+    /// is at or above `goal_level` (Soar's `perform_dependency_analysis`, without learning).
+    fn grounds(&self, origins: &[u64], goal_level: u32) -> Vec<Cond> {
+        let mut grounds: Vec<Cond> = Vec::new();
+        let mut seen_tt = std::collections::HashSet::new();
+        let mut seen_rec = std::collections::HashSet::new();
+        let mut locals: Vec<Cond> = Vec::new();
+        let through = |k: u64,
+                       locals: &mut Vec<Cond>,
+                       grounds: &mut Vec<Cond>,
+                       seen_tt: &mut std::collections::HashSet<u64>,
+                       seen_rec: &mut std::collections::HashSet<u64>| {
+            if !seen_rec.insert(k) {
+                return;
+            }
+            let Some(r) = self.records.get(&k) else {
+                return;
+            };
+            for c in r.conds.iter() {
+                let l = self.level_of(c.id);
+                if l != 0 && l <= goal_level {
+                    if seen_tt.insert(c.timetag) {
+                        grounds.push(c.clone());
+                    }
+                } else {
+                    locals.push(c.clone());
+                }
+            }
+        };
+        for &k in origins {
+            through(k, &mut locals, &mut grounds, &mut seen_tt, &mut seen_rec);
+        }
+        while let Some(c) = locals.pop() {
+            if let Some(t) = c.trace {
+                through(t, &mut locals, &mut grounds, &mut seen_tt, &mut seen_rec);
+                continue;
+            }
+            // An `^item` of an impasse stands on the superstate's acceptable preference.
+            if self.syms.is_goal(c.id)
+                && Some(c.attr) == self.syms.find_str("item")
+                && let Some(g) = self.goals.iter().position(|g| g.id == c.id)
+                && g > 0
+            {
+                let slot = &self.slots[self.goals[g - 1].slot];
+                if let Some((_, w)) = slot.acceptable_wmes.iter().find(|(v, _)| *v == c.value)
+                    && let Some(wme) = self.wm.get(*w)
+                    && seen_tt.insert(wme.timetag)
+                {
+                    grounds.push(Cond {
+                        timetag: wme.timetag,
+                        wme: *w,
+                        id: wme.id,
+                        attr: wme.attr,
+                        value: wme.value,
+                        acceptable: true,
+                        trace: None,
+                    });
+                }
+            }
+        }
+        grounds
+    }
+
+    /// After instantiation `key` (matched at `level > 1`, made `made`) fired: find its
+    /// results and build their justification. Returns the justification's key.
+    pub(super) fn learn(&mut self, key: u64, level: u32, made: &[PrefId]) -> Option<u64> {
+        let results = self.find_results(level, made);
+        if results.is_empty() {
+            return None;
+        }
+        let mut origins: Vec<u64> = Vec::new();
+        for r in &results {
+            if let Some(o) = self.pref(*r).origin
+                && !origins.contains(&o)
+            {
+                origins.push(o);
+            }
+        }
+        let grounds = self.grounds(&origins, level - 1);
+        if grounds.is_empty() {
+            return None;
+        }
+        // The justification's goal: the deepest goal among the grounds.
+        let mut jlevel = 0;
+        let mut lowest_goal: Option<Symbol> = None;
+        for c in &grounds {
+            if self.syms.is_goal(c.id) {
+                let l = self.level_of(c.id);
+                if l > jlevel {
+                    jlevel = l;
+                    lowest_goal = Some(c.id);
+                }
+            }
+        }
+        if jlevel == 0 {
+            jlevel = grounds
+                .iter()
+                .map(|c| self.level_of(c.id))
+                .max()
+                .unwrap_or(1)
+                .max(1);
+        }
+        // Support, as `calculate_support_for_instantiation_preferences` gives it.
+        let proposal = made.iter().any(|p| {
+            let p = self.pref(*p);
+            p.attr == self.known.operator && p.ty == PrefType::Acceptable && self.syms.is_goal(p.id)
+        });
+        let mut o = false;
+        let mut op_elab = false;
+        if !proposal && let Some(g) = lowest_goal {
+            for c in grounds
+                .iter()
+                .filter(|c| c.id == g && c.attr == self.known.operator && !c.acceptable)
+            {
+                for r in &results {
+                    if self.pref(*r).id == c.value {
+                        op_elab = true;
+                    } else {
+                        o = true;
+                    }
+                }
+            }
+        }
+        if o && op_elab {
+            self.warn(format!(
+                "operator elaborations mixed with operator applications: i-support for the results of {}",
+                self.insts
+                    .get(&key)
+                    .map(|i| self.prod_name(i.prod))
+                    .unwrap_or_default()
+            ));
+            o = false;
+        }
+        // Soar asserts an i-supported justification's clones only if it still matches.
+        let matches = grounds
+            .iter()
+            .all(|c| self.wm.get(c.wme).is_some_and(|w| w.timetag == c.timetag));
+        if !matches && !o {
+            return None;
+        }
+        let jkey = self.next_inst;
+        self.next_inst += 1;
+        // The justification's record: its grounds, keeping their traces alive.
+        for t in grounds.iter().filter_map(|c| c.trace) {
+            if let Some(r) = self.records.get_mut(&t) {
+                r.refs += 1;
+            }
+        }
+        let token: Box<[WmeId]> = grounds.iter().map(|c| c.wme).collect();
+        let tts: Box<[u64]> = grounds.iter().map(|c| c.timetag).collect();
+        self.records.insert(
+            jkey,
+            Record {
+                conds: grounds.into_boxed_slice(),
+                refs: 0,
+            },
+        );
+        let mut clones = Vec::with_capacity(results.len());
+        for r in results.iter().rev() {
+            let p = self.pref(*r).clone();
+            let c = self.alloc_pref(Pref {
+                o_supported: o,
+                inst: Some(InstId(jkey)),
+                origin: Some(jkey),
+                level: jlevel,
+                in_tm: false,
+                ..p
+            });
+            self.records.get_mut(&jkey).expect("record").refs += 1;
+            clones.push(c);
+        }
+        for tt in tts.iter() {
+            self.justified_by.entry(*tt).or_default().push(jkey);
+        }
+        self.insts.insert(
+            jkey,
+            Inst {
+                prod: JUSTIFICATION,
+                rule: RuleId(u32::MAX),
+                token,
+                key: tts,
+                level: jlevel,
+                prefs: clones,
+                o,
+                gds_done: false,
+            },
+        );
+        if !matches {
+            self.retractions.push((jkey, 0));
+        }
+        Some(jkey)
+    }
+}
+
+enum Work {
+    Pref(PrefId),
+    Sym(Symbol),
+}
