@@ -235,6 +235,15 @@ pub struct Agent {
     pub(super) records: FxMap<u64, super::results::Record>,
     /// The slots of each identifier.
     pub(super) slots_of: FxMap<Symbol, Vec<usize>>,
+    /// The WMEs of each identifier.
+    pub(super) wmes_of: FxMap<Symbol, Vec<WmeId>>,
+    /// WMEs the environment added (it removes them itself).
+    pub(super) inputs: std::collections::HashSet<WmeId>,
+    /// Ownership state by identifier number (see `ownership.rs`).
+    pub(super) own: Vec<super::ownership::Own>,
+    pub(super) unknown_level: Vec<Symbol>,
+    pub(super) disconnected: Vec<Symbol>,
+    pub(super) collecting: bool,
     /// Whole decision cycles completed (through the output phase).
     pub(super) cycles: u64,
     /// Warnings produced while running (bad RHS calls, max elaborations).
@@ -290,6 +299,12 @@ impl Agent {
             records: FxMap::default(),
             new_justifications: Vec::new(),
             slots_of: FxMap::default(),
+            wmes_of: FxMap::default(),
+            inputs: Default::default(),
+            own: Vec::new(),
+            unknown_level: Vec::new(),
+            disconnected: Vec::new(),
+            collecting: false,
             cycles: 0,
             warnings: Vec::new(),
         };
@@ -455,12 +470,8 @@ impl Agent {
         let w = self.wm.add(id, attr, value, acceptable);
         self.add_buffer.push(w);
         self.stats.wme_additions += 1;
-        if let (Symbol::Id(_), Symbol::Id(_)) = (id, value) {
-            let (li, lv) = (self.level_of(id), self.level_of(value));
-            if li != 0 && (lv == 0 || lv > li) {
-                self.promote(value, li);
-            }
-        }
+        self.wmes_of.entry(id).or_default().push(w);
+        self.link_added(Some(id), value);
         if self.tracer.wants(4) {
             let e = Event::Wme {
                 add: true,
@@ -472,30 +483,23 @@ impl Agent {
         w
     }
 
-    pub(super) fn promote(&mut self, id: Symbol, level: u32) {
-        let mut stack = vec![id];
-        while let Some(s) = stack.pop() {
-            let Symbol::Id(i) = s else { continue };
-            if self.syms.is_goal(s) {
-                continue;
+    pub(super) fn wm_remove(&mut self, w: WmeId) {
+        if self.remove_buffer.contains(&w) {
+            return;
+        }
+        let (id, value) = {
+            let x = self.wm.wme(w);
+            (x.id, x.value)
+        };
+        if let Some(ws) = self.wmes_of.get_mut(&id) {
+            if let Some(i) = ws.iter().position(|x| *x == w) {
+                ws.swap_remove(i);
             }
-            let cur = self.id_level.get(i as usize).copied().unwrap_or(0);
-            if cur != 0 && cur <= level {
-                continue;
-            }
-            if self.id_level.len() <= i as usize {
-                self.id_level.resize(i as usize + 1, 0);
-            }
-            self.id_level[i as usize] = level;
-            for (_, w) in self.wm.iter() {
-                if w.id == s && w.value.is_id() {
-                    stack.push(w.value);
-                }
+            if ws.is_empty() {
+                self.wmes_of.remove(&id);
             }
         }
-    }
-
-    pub(super) fn wm_remove(&mut self, w: WmeId) {
+        self.link_removed(Some(id), value);
         if let Some(pos) = self.add_buffer.iter().position(|x| *x == w) {
             self.add_buffer.remove(pos);
             if self.tracer.wants(4) {
@@ -510,9 +514,7 @@ impl Agent {
             self.stats.wme_removals += 1;
             return;
         }
-        if !self.remove_buffer.contains(&w) {
-            self.remove_buffer.push(w);
-        }
+        self.remove_buffer.push(w);
     }
 
     /// Apply buffered WME changes to the matcher (Soar's `do_buffered_wm_changes`).
@@ -684,12 +686,14 @@ impl Agent {
     /// Add a WME from outside (the input link), effective at once.
     pub fn add_input(&mut self, id: Symbol, attr: Symbol, value: Symbol) -> WmeId {
         let w = self.wm_add(id, attr, value, false);
+        self.inputs.insert(w);
         self.flush_wm();
         w
     }
 
     /// Remove a WME added with [`Agent::add_input`].
     pub fn remove_input(&mut self, w: WmeId) {
+        self.inputs.remove(&w);
         self.gds_check_removal(w);
         self.wm_remove(w);
         self.flush_wm();
@@ -1146,12 +1150,9 @@ impl Agent {
         self.slots[s].lists[p.ty.index()].insert(pos, pid);
         self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = true;
         self.mark_changed(s);
-        if p.value.is_id() && self.level_of(p.id) != 0 {
-            let li = self.level_of(p.id);
-            let lv = self.level_of(p.value);
-            if lv == 0 || lv > li {
-                self.promote(p.value, li);
-            }
+        self.link_added(Some(p.id), p.value);
+        if let Some(r) = p.referent {
+            self.link_added(Some(p.id), r);
         }
         if self.tracer.wants(5) {
             let e = Event::Preference {
@@ -1179,6 +1180,10 @@ impl Agent {
             self.mark_changed(s);
         }
         self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = false;
+        self.link_removed(Some(p.id), p.value);
+        if let Some(r) = p.referent {
+            self.link_removed(Some(p.id), r);
+        }
         if self.tracer.wants(5) {
             let e = Event::Preference {
                 add: false,
@@ -1332,6 +1337,7 @@ impl Agent {
 
     pub(super) fn working_memory_phase(&mut self) {
         self.decide_non_context_slots();
+        self.ownership();
         self.flush_wm();
     }
 }

@@ -25,6 +25,7 @@ impl Agent {
         let level = self.goals.len() as u32 + 1;
         let s = self.new_id('S', level);
         self.syms.mark(s, true, false);
+        self.link_added(None, s);
         let mut wmes = Vec::new();
         let ty = self.syms.str("type");
         let state = self.known.state;
@@ -149,6 +150,7 @@ impl Agent {
     pub(super) fn remove_goals_from(&mut self, g: usize) {
         while self.goals.len() > g {
             let goal = self.goals.pop().expect("goal");
+            self.link_removed(None, goal.id);
             let slot = goal.slot;
             self.remove_operator(slot);
             let level = goal.level;
@@ -423,6 +425,7 @@ impl Agent {
                 if g + 1 < self.goals.len() {
                     self.remove_goals_from(g + 1);
                 }
+                self.ownership();
                 self.flush_wm();
                 return false;
             }
@@ -611,6 +614,7 @@ impl Agent {
         match p {
             Phase::Input => {
                 env.input(self);
+                self.ownership();
                 self.flush_wm();
                 self.phase = Phase::Propose;
             }
@@ -621,8 +625,10 @@ impl Agent {
             Phase::Decide => {
                 self.stats.decisions += 1;
                 self.decide_context_slots();
+                self.ownership();
                 self.flush_wm();
                 self.decide_non_context_slots();
+                self.ownership();
                 self.flush_wm();
                 self.phase = Phase::Apply;
             }
@@ -632,6 +638,7 @@ impl Agent {
             }
             Phase::Output => {
                 env.output(self);
+                self.ownership();
                 self.flush_wm();
                 self.cycles += 1;
                 self.phase = Phase::Input;

@@ -14,6 +14,7 @@ pub mod bench;
 mod cycle;
 pub mod exploration;
 pub mod load;
+mod ownership;
 pub mod prefs;
 pub mod production;
 mod results;
