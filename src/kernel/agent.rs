@@ -133,6 +133,8 @@ pub(super) struct Inst {
     pub(super) o: bool,
     /// Already explored by a goal dependency set (Soar's `GDS_evaluated_already`).
     pub(super) gds_done: bool,
+    /// The state it matched in.
+    pub(super) goal: Symbol,
 }
 
 /// The evaluated fields of a preference an action makes: id, attribute, value, referent.
@@ -165,7 +167,7 @@ pub(super) struct Goal {
     /// The goal dependency set: timetags of superstate WMEs that the state's o-supported
     /// WMEs depend on. Removing one removes the state (Soar 9.6's GDS). As in Soar 9.6,
     /// it is made by the first o-supported WME of the state and only then elaborated.
-    pub(super) gds: Option<std::collections::HashSet<u64>>,
+    pub(super) gds: Option<crate::rete::store::FxSet<u64>>,
 }
 
 /// Well-known symbols.
@@ -238,7 +240,7 @@ pub struct Agent {
     /// The WMEs of each identifier.
     pub(super) wmes_of: FxMap<Symbol, Vec<WmeId>>,
     /// WMEs the environment added (it removes them itself).
-    pub(super) inputs: std::collections::HashSet<WmeId>,
+    pub(super) inputs: crate::rete::store::FxSet<WmeId>,
     /// Ownership state by identifier number (see `ownership.rs`).
     pub(super) own: Vec<super::ownership::Own>,
     pub(super) unknown_level: Vec<Symbol>,
@@ -533,8 +535,8 @@ impl Agent {
                 // A justification whose ground goes retracts (at its goal's level).
                 if let Some(deps) = self.justified_by.remove(&tt) {
                     for k in deps {
-                        if let Some(i) = self.insts.get(&k) {
-                            let level = i.level;
+                        if self.insts.contains_key(&k) {
+                            let level = self.retraction_level(k);
                             if !self.retractions.iter().any(|r| r.0 == k) {
                                 self.retractions.push((k, level));
                             }
@@ -756,13 +758,23 @@ impl Agent {
                     {
                         self.pending.remove(pos);
                     } else if let Some(&k) = self.inst_by_token.get(&(rule, key)) {
-                        let level = self.insts[&k].level;
+                        let level = self.retraction_level(k);
                         self.retractions.push((k, level));
                     }
                 }
             }
         }
         self.changes = changes;
+    }
+
+    /// The goal level an instantiation's retraction belongs to: its state's, or 0 (Soar's
+    /// nil-goal retractions) when that state is gone.
+    pub(super) fn retraction_level(&self, k: u64) -> u32 {
+        let i = &self.insts[&k];
+        match self.goals.get(i.level as usize - 1) {
+            Some(g) if g.id == i.goal => i.level,
+            _ => 0,
+        }
     }
 
     /// The timetags of a token's WMEs (all live while the token is reported).
@@ -999,6 +1011,10 @@ impl Agent {
         self.prods[prod_idx] = Some(prod);
         self.inst_by_token.insert((p.rule, p.key.clone()), key);
         let level = p.level;
+        let goal = self
+            .goals
+            .get(level as usize - 1)
+            .map_or(self.known.nil, |g| g.id);
         if level > 1 {
             self.records.get_mut(&key).expect("record").refs += made.len() as u32;
         }
@@ -1013,6 +1029,7 @@ impl Agent {
                 prefs: made.clone(),
                 o: p.o,
                 gds_done: false,
+                goal,
             },
         );
         if level > 1 {
@@ -1075,7 +1092,14 @@ impl Agent {
         if inst.prod != super::results::JUSTIFICATION {
             self.inst_by_token.remove(&(inst.rule, inst.key.clone()));
         }
-        if self.tracer.wants(3)
+        // Soar traces a retraction only when it takes an i-supported preference away.
+        let retracts_some = inst.prefs.iter().any(|pid| {
+            self.prefs[pid.0 as usize]
+                .as_ref()
+                .is_some_and(|p| p.inst == Some(InstId(key)) && p.in_tm && !p.o_supported)
+        });
+        if retracts_some
+            && self.tracer.wants(3)
             && let Some(Some(p)) = self.prods.get(inst.prod)
         {
             let e = Event::Firing {
@@ -1267,7 +1291,7 @@ impl Agent {
                 .iter()
                 .map(|p| (self.pref(*p).value, *p))
                 .collect();
-            let wanted_set: std::collections::HashSet<Symbol> =
+            let wanted_set: crate::rete::store::FxSet<Symbol> =
                 wanted.iter().map(|(v, _)| *v).collect();
             let existing = std::mem::take(&mut self.slots[s].wmes);
             let mut kept = Vec::with_capacity(existing.len());
@@ -1279,7 +1303,7 @@ impl Agent {
                     self.wm_remove(w);
                 }
             }
-            let have: std::collections::HashSet<Symbol> = kept.iter().map(|(v, _)| *v).collect();
+            let have: crate::rete::store::FxSet<Symbol> = kept.iter().map(|(v, _)| *v).collect();
             self.slots[s].wmes = kept;
             let (id, attr) = (self.slots[s].id, self.slots[s].attr);
             for (v, cand) in wanted {

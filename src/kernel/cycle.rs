@@ -549,8 +549,20 @@ impl Agent {
                 return;
             }
             let Some(active) = self.highest_active(0, apply) else {
-                // Only retractions whose goal is gone.
-                self.retractions.retain(|r| r.1 != 0);
+                // Only retractions whose goal is gone: an elaboration cycle of their own
+                // (Soar's nil-goal retractions, "active level 0").
+                let mut i = self.retractions.len();
+                while i > 0 {
+                    i -= 1;
+                    if self.retractions[i].1 == 0 {
+                        let (k, _) = self.retractions.remove(i);
+                        self.retract_instantiation(k);
+                    }
+                }
+                self.working_memory_phase();
+                self.stats.elaboration_cycles += 1;
+                self.e_cycles_this_phase += 1;
+                previous = None;
                 continue;
             };
             let level = self.goals[active].level;

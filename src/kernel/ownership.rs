@@ -206,7 +206,7 @@ impl Agent {
         // (3) Mark what the remaining ones reach at or below their level.
         let mut fall_from = u32::MAX;
         let mut fall_to = 0u32;
-        let mut marked = std::collections::HashSet::new();
+        let mut marked = crate::rete::store::FxSet::default();
         let roots = self.unknown_level.clone();
         let mut links = Vec::new();
         for root in roots {
@@ -242,7 +242,7 @@ impl Agent {
             if gl < fall_from {
                 continue;
             }
-            let mut walked = std::collections::HashSet::new();
+            let mut walked = crate::rete::store::FxSet::default();
             let mut stack = vec![gid];
             while let Some(s) = stack.pop() {
                 if !walked.insert(s) {

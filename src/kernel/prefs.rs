@@ -303,12 +303,12 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
 /// slot can hold thousands of them (CountTest).
 pub fn non_context_values(slot: &Slot, prefs: &[Option<Pref>]) -> Vec<PrefId> {
     let p = |id: &PrefId| prefs[id.0 as usize].as_ref().expect("live preference");
-    let rejected: std::collections::HashSet<Symbol> = slot
+    let rejected: crate::rete::store::FxSet<Symbol> = slot
         .of(PrefType::Reject)
         .iter()
         .map(|r| p(r).value)
         .collect();
-    let mut seen = std::collections::HashSet::new();
+    let mut seen = crate::rete::store::FxSet::default();
     let mut out: Vec<PrefId> = Vec::new();
     for a in slot.of(PrefType::Acceptable) {
         let v = p(a).value;

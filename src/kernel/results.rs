@@ -137,7 +137,7 @@ impl Agent {
     /// (matched at `level`, made `made`) that are results, in the order Soar finds them.
     fn find_results(&self, level: u32, made: &[PrefId]) -> Vec<PrefId> {
         let mut results: Vec<PrefId> = Vec::new();
-        let mut seen_ids = std::collections::HashSet::new();
+        let mut seen_ids = crate::rete::store::FxSet::default();
         let mut work: Vec<Work> = Vec::new();
         // Soar walks `preferences_generated`, newest first.
         for pid in made.iter().rev() {
@@ -156,7 +156,7 @@ impl Agent {
         made: &[PrefId],
         work: &mut Vec<Work>,
         results: &mut Vec<PrefId>,
-        seen_ids: &mut std::collections::HashSet<Symbol>,
+        seen_ids: &mut crate::rete::store::FxSet<Symbol>,
     ) {
         // Depth first, in Soar's recursion order: a stack of pending steps.
         while let Some(step) = work.pop() {
@@ -231,14 +231,14 @@ impl Agent {
     /// is at or above `goal_level` (Soar's `perform_dependency_analysis`, without learning).
     fn grounds(&self, origins: &[u64], goal_level: u32) -> Vec<Cond> {
         let mut grounds: Vec<Cond> = Vec::new();
-        let mut seen_tt = std::collections::HashSet::new();
-        let mut seen_rec = std::collections::HashSet::new();
+        let mut seen_tt = crate::rete::store::FxSet::default();
+        let mut seen_rec = crate::rete::store::FxSet::default();
         let mut locals: Vec<Cond> = Vec::new();
         let through = |k: u64,
                        locals: &mut Vec<Cond>,
                        grounds: &mut Vec<Cond>,
-                       seen_tt: &mut std::collections::HashSet<u64>,
-                       seen_rec: &mut std::collections::HashSet<u64>| {
+                       seen_tt: &mut crate::rete::store::FxSet<u64>,
+                       seen_rec: &mut crate::rete::store::FxSet<u64>| {
             if !seen_rec.insert(k) {
                 return;
             }
@@ -412,6 +412,10 @@ impl Agent {
                 prefs: clones,
                 o,
                 gds_done: false,
+                goal: self
+                    .goals
+                    .get(jlevel as usize - 1)
+                    .map_or(self.known.nil, |g| g.id),
             },
         );
         if !matches {
