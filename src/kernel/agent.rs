@@ -237,6 +237,8 @@ pub struct Agent {
     pub(super) records: FxMap<u64, super::results::Record>,
     /// The slots of each identifier.
     pub(super) slots_of: FxMap<Symbol, Vec<usize>>,
+    /// Slots of collected identifiers, for reuse.
+    pub(super) free_slots: Vec<usize>,
     /// The WMEs of each identifier.
     pub(super) wmes_of: FxMap<Symbol, Vec<WmeId>>,
     /// WMEs the environment added (it removes them itself).
@@ -302,6 +304,7 @@ impl Agent {
             new_justifications: Vec::new(),
             slots_of: FxMap::default(),
             wmes_of: FxMap::default(),
+            free_slots: Vec::new(),
             inputs: Default::default(),
             own: Vec::new(),
             unknown_level: Vec::new(),
@@ -1133,8 +1136,16 @@ impl Agent {
             return s;
         }
         let context = attr == self.known.operator && self.syms.is_goal(id);
-        self.slots.push(Slot::new(id, attr, context));
-        let s = self.slots.len() - 1;
+        let s = match self.free_slots.pop() {
+            Some(s) => {
+                self.slots[s] = Slot::new(id, attr, context);
+                s
+            }
+            None => {
+                self.slots.push(Slot::new(id, attr, context));
+                self.slots.len() - 1
+            }
+        };
         self.slot_index.insert((id, attr), s);
         self.slots_of.entry(id).or_default().push(s);
         s

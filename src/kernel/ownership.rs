@@ -156,7 +156,7 @@ impl Agent {
             self.wm_remove(w);
         }
         let slots: Vec<usize> = self.slots_of.get(&id).cloned().unwrap_or_default();
-        for s in slots {
+        for &s in &slots {
             self.slots[s].wmes.clear();
             self.slots[s].acceptable_wmes.clear();
             let prefs: Vec<_> = self.slots[s].lists.iter().flatten().copied().collect();
@@ -169,6 +169,15 @@ impl Agent {
                     self.free_pref(p);
                 }
             }
+        }
+        // Its slots go too (Soar's `remove_garbage_slots`); a goal is collected only once
+        // it has left the stack.
+        self.slots_of.remove(&id);
+        for s in slots {
+            let (sid, attr) = (self.slots[s].id, self.slots[s].attr);
+            self.slot_index.remove(&(sid, attr));
+            self.slots[s] = super::prefs::Slot::new(sid, attr, false);
+            self.free_slots.push(s);
         }
     }
 
