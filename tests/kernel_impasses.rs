@@ -466,3 +466,86 @@ sp {test*apply*drop
     });
     assert!(!linked, "{trace}");
 }
+
+#[test]
+fn a_justification_retracts_when_its_negated_condition_appears() {
+    // `^y 1` is derived under `-^stop`; the operator it proposes adds `^stop`, and the
+    // result goes (Soar: S1 ends with `^stop yes ^x 1`, no `^y`).
+    let mut a = agent(
+        r#"sp {test*propose*init
+   (state <s> ^superstate nil -^x)
+-->
+   (<s> ^operator.name init)}
+sp {test*apply*init
+   (state <s> ^operator.name init)
+-->
+   (<s> ^x 1)}
+sp {test*elaborate*y
+   (state <s> ^superstate <ss>)
+   (<ss> ^x 1 -^stop)
+-->
+   (<ss> ^y 1)}
+sp {test*propose*stopper
+   (state <s> ^superstate nil ^y 1)
+-->
+   (<s> ^operator.name stopper)}
+sp {test*apply*stopper
+   (state <s> ^operator.name stopper)
+-->
+   (<s> ^stop yes)}
+"#,
+    );
+    a.run(Some(5));
+    let trace = a.tracer.take_captured();
+    assert!(trace.contains("     3:    O: O2 (stopper)"), "{trace}");
+    assert!(
+        trace.contains("     4:    ==>S: S3 (state no-change)"),
+        "{trace}"
+    );
+    let top = wmes_of(&a, a.top_state());
+    assert!(top.contains(&"stop yes".to_string()), "{top:?}");
+    assert!(!top.iter().any(|w| w.starts_with("y ")), "{top:?}");
+}
+
+/// A state no-change substate derives `^result` under a negated condition `NEG`.
+const NEG: &str = r#"sp {init
+(state <s> ^superstate nil -^a)
+-->
+(<s> ^operator <o> +)
+(<o> ^name init)}
+sp {apply*init
+(state <s> ^operator.name init)
+-->
+(<s> ^a <a> ^x <a>)}
+sp {elab
+(state <s> ^superstate <ss>)
+(<ss> ^a <a> NEG)
+-->
+(<ss> ^result yes)}
+sp {propose*go
+(state <s> ^superstate nil ^result yes)
+-->
+(<s> ^operator <o> +)
+(<o> ^name go)}
+sp {apply*go
+(state <s> ^operator.name go)
+-->
+(write (crlf) |go|)}
+"#;
+
+#[test]
+fn justification_negations_lose_relational_tests_on_variables_as_in_soar() {
+    // Soar 9.6 copies `-^x { <> <a> }` into the justification without its test, so the
+    // justification does not match while `^x` exists and the i-supported result is not
+    // kept: `go` is never selected. With a test on a constant it is kept.
+    for (neg, go) in [
+        ("-^x {<> <a>}", false),
+        ("-^x 5", true),
+        ("-^y {<> <a>}", true),
+    ] {
+        let mut a = agent(&NEG.replace("NEG", neg));
+        a.run(Some(4));
+        let trace = a.tracer.take_captured();
+        assert_eq!(trace.contains("O: O2 (go)"), go, "{neg}: {trace}");
+    }
+}

@@ -231,6 +231,8 @@ pub struct Agent {
     pub(super) goal_depth_exceeded: bool,
     /// Justifications made while firing, to assert with the instantiations that fired.
     pub(super) new_justifications: Vec<u64>,
+    /// Justifications (instantiation keys) with a negated condition on an identifier.
+    pub(super) neg_watch: FxMap<Symbol, Vec<u64>>,
     /// Justifications (instantiation keys) by the timetags of their grounds.
     pub(super) justified_by: FxMap<u64, Vec<u64>>,
     /// What substate instantiations matched, for backtracing (see `results.rs`).
@@ -300,6 +302,7 @@ impl Agent {
             changes: Vec::new(),
             goal_depth_exceeded: false,
             justified_by: FxMap::default(),
+            neg_watch: FxMap::default(),
             records: FxMap::default(),
             new_justifications: Vec::new(),
             slots_of: FxMap::default(),
@@ -527,6 +530,7 @@ impl Agent {
         while !self.add_buffer.is_empty() || !self.remove_buffer.is_empty() {
             let adds = std::mem::take(&mut self.add_buffer);
             for w in adds.into_iter().rev() {
+                self.check_negations(w);
                 let ctx = Ctx::new(&self.wm, &self.syms);
                 self.matcher.add_wme(w, &ctx);
                 self.take_matches();
@@ -916,7 +920,8 @@ impl Agent {
         let key = self.next_inst;
         self.next_inst += 1;
         if p.level > 1 {
-            self.make_record(key, &p.token, p.level);
+            let negs = Self::instantiated_negations(&prod.lhs.conds, &b);
+            self.make_record(key, &p.token, p.level, negs);
         }
         let mut out = String::new();
         let mut made = Vec::new();

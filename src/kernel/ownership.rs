@@ -170,6 +170,7 @@ impl Agent {
                 }
             }
         }
+        self.neg_watch.remove(&id);
         // Its slots go too (Soar's `remove_garbage_slots`); a goal is collected only once
         // it has left the stack.
         self.slots_of.remove(&id);

@@ -22,6 +22,8 @@ use super::agent::{Agent, Inst};
 use super::prefs::{InstId, Pref, PrefId};
 use super::production::PrefType;
 use crate::rete::RuleId;
+use crate::rete::cond::{Cond as RCond, Operand, Pattern, Test};
+use crate::rete::naive::field_ok;
 use crate::wm::{Symbol, WmeId};
 
 /// The production index of a justification's instantiation (it has no production).
@@ -41,10 +43,34 @@ pub(super) struct Cond {
     pub(super) trace: Option<u64>,
 }
 
+/// A negated condition of an instantiation with its variables replaced by their values,
+/// as Soar copies it into a justification: a relational test against a variable is lost on
+/// the way (so the justification of `-^x { <> <a> }` no longer matches while `^x` exists;
+/// Soar 9.6 behaves so), a variable local to the negation matches anything.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct NegCond {
+    pub(super) id: Symbol,
+    pub(super) pattern: Pattern,
+}
+
+impl NegCond {
+    /// Whether WME `(id attr value)` is one the negation forbids.
+    pub(super) fn forbids(&self, w: &crate::wm::Wme, syms: &crate::wm::Symbols) -> bool {
+        w.id == self.id
+            && w.acceptable == self.pattern.acceptable
+            && [&self.pattern.attr, &self.pattern.value]
+                .into_iter()
+                .zip([w.attr, w.value])
+                .all(|(tests, v)| tests.iter().all(|t| field_ok(t, v, syms, &[], false)))
+    }
+}
+
 /// What an instantiation at a substate matched (Soar keeps the instantiation itself).
 #[derive(Clone, Debug)]
 pub(super) struct Record {
     pub(super) conds: Box<[Cond]>,
+    /// Its negated conditions (for a justification, those on the grounds' structure).
+    pub(super) negs: Box<[NegCond]>,
     /// Preferences (`Pref::origin`) and records (`Cond::trace`) pointing here.
     pub(super) refs: u32,
 }
@@ -72,8 +98,53 @@ impl Agent {
         first
     }
 
+    /// The negated conditions of a rule under bindings `b`, as a justification keeps them.
+    pub(super) fn instantiated_negations(conds: &[RCond], b: &[Option<Symbol>]) -> Vec<NegCond> {
+        let mut out = Vec::new();
+        for c in conds {
+            let RCond::Neg(p) = c else { continue };
+            let Some(id) = p.id.iter().find_map(|t| match t {
+                Test::Eq(Operand::Const(c)) => Some(*c),
+                Test::Eq(Operand::Var(v)) => b.get(*v as usize).copied().flatten(),
+                _ => None,
+            }) else {
+                continue;
+            };
+            let field = |tests: &[Test]| -> Vec<Test> {
+                tests
+                    .iter()
+                    .filter_map(|t| match t {
+                        Test::Eq(Operand::Var(v)) => b
+                            .get(*v as usize)
+                            .copied()
+                            .flatten()
+                            .map(|x| Test::Eq(Operand::Const(x))),
+                        Test::Rel(_, Operand::Var(_)) => None,
+                        other => Some(other.clone()),
+                    })
+                    .collect()
+            };
+            out.push(NegCond {
+                id,
+                pattern: Pattern {
+                    id: Vec::new(),
+                    attr: field(&p.attr),
+                    value: field(&p.value),
+                    acceptable: p.acceptable,
+                },
+            });
+        }
+        out
+    }
+
     /// Record what an instantiation at a substate matched; returns whether it was kept.
-    pub(super) fn make_record(&mut self, key: u64, token: &[WmeId], level: u32) {
+    pub(super) fn make_record(
+        &mut self,
+        key: u64,
+        token: &[WmeId],
+        level: u32,
+        negs: Vec<NegCond>,
+    ) {
         let mut conds = Vec::with_capacity(token.len());
         for &w in token {
             let Some(wme) = self.wm.get(w) else { continue };
@@ -103,6 +174,7 @@ impl Agent {
             key,
             Record {
                 conds: conds.into_boxed_slice(),
+                negs: negs.into_boxed_slice(),
                 refs: 0,
             },
         );
@@ -229,7 +301,7 @@ impl Agent {
 
     /// Backtrace from the results' instantiations to the grounds: WMEs whose identifier
     /// is at or above `goal_level` (Soar's `perform_dependency_analysis`, without learning).
-    fn grounds(&self, origins: &[u64], goal_level: u32) -> Vec<Cond> {
+    fn grounds(&self, origins: &[u64], goal_level: u32) -> (Vec<Cond>, Vec<u64>) {
         let mut grounds: Vec<Cond> = Vec::new();
         let mut seen_tt = crate::rete::store::FxSet::default();
         let mut seen_rec = crate::rete::store::FxSet::default();
@@ -287,7 +359,9 @@ impl Agent {
                 }
             }
         }
-        grounds
+        let mut visited: Vec<u64> = seen_rec.into_iter().collect();
+        visited.sort_unstable();
+        (grounds, visited)
     }
 
     /// After instantiation `key` (matched at `level > 1`, made `made`) fired: find its
@@ -305,9 +379,22 @@ impl Agent {
                 origins.push(o);
             }
         }
-        let grounds = self.grounds(&origins, level - 1);
+        let (grounds, visited) = self.grounds(&origins, level - 1);
         if grounds.is_empty() {
             return None;
+        }
+        // Negated conditions on the grounds' structure join the justification.
+        let tc: crate::rete::store::FxSet<Symbol> =
+            grounds.iter().flat_map(|c| [c.id, c.value]).collect();
+        let mut negs: Vec<NegCond> = Vec::new();
+        for k in &visited {
+            if let Some(r) = self.records.get(k) {
+                for n in r.negs.iter() {
+                    if tc.contains(&n.id) && !negs.contains(n) {
+                        negs.push(n.clone());
+                    }
+                }
+            }
         }
         // The justification's goal: the deepest goal among the grounds.
         let mut jlevel = 0;
@@ -363,7 +450,13 @@ impl Agent {
         // Soar asserts an i-supported justification's clones only if it still matches.
         let matches = grounds
             .iter()
-            .all(|c| self.wm.get(c.wme).is_some_and(|w| w.timetag == c.timetag));
+            .all(|c| self.wm.get(c.wme).is_some_and(|w| w.timetag == c.timetag))
+            && !negs.iter().any(|n| {
+                self.wmes_of.get(&n.id).is_some_and(|ws| {
+                    ws.iter()
+                        .any(|w| self.wm.get(*w).is_some_and(|w| n.forbids(w, &self.syms)))
+                })
+            });
         if !matches && !o {
             return None;
         }
@@ -381,6 +474,7 @@ impl Agent {
             jkey,
             Record {
                 conds: grounds.into_boxed_slice(),
+                negs: negs.clone().into_boxed_slice(),
                 refs: 0,
             },
         );
@@ -400,6 +494,14 @@ impl Agent {
         }
         for tt in tts.iter() {
             self.justified_by.entry(*tt).or_default().push(jkey);
+        }
+        if matches {
+            for n in &negs {
+                let v = self.neg_watch.entry(n.id).or_default();
+                if !v.contains(&jkey) {
+                    v.push(jkey);
+                }
+            }
         }
         self.insts.insert(
             jkey,
@@ -422,6 +524,44 @@ impl Agent {
             self.retractions.push((jkey, 0));
         }
         Some(jkey)
+    }
+}
+
+impl Agent {
+    /// A WME is being added: a justification whose negated condition it violates retracts.
+    pub(super) fn check_negations(&mut self, w: WmeId) {
+        let Some(wme) = self.wm.get(w) else { return };
+        let Some(keys) = self.neg_watch.get(&wme.id) else {
+            return;
+        };
+        let mut hit = Vec::new();
+        let mut keep = Vec::new();
+        for &k in keys {
+            if !self.insts.contains_key(&k) {
+                continue;
+            }
+            let violated = self
+                .records
+                .get(&k)
+                .is_some_and(|r| r.negs.iter().any(|n| n.forbids(wme, &self.syms)));
+            if violated {
+                hit.push(k);
+            } else {
+                keep.push(k);
+            }
+        }
+        let id = wme.id;
+        if keep.is_empty() {
+            self.neg_watch.remove(&id);
+        } else {
+            self.neg_watch.insert(id, keep);
+        }
+        for k in hit {
+            if !self.retractions.iter().any(|r| r.0 == k) {
+                let level = self.retraction_level(k);
+                self.retractions.push((k, level));
+            }
+        }
     }
 }
 
