@@ -25,6 +25,7 @@ impl Agent {
         let level = self.goals.len() as u32 + 1;
         let s = self.new_id('S', level);
         self.syms.mark(s, true, false);
+        self.link_added(None, s);
         let mut wmes = Vec::new();
         let ty = self.syms.str("type");
         let state = self.known.state;
@@ -149,6 +150,7 @@ impl Agent {
     pub(super) fn remove_goals_from(&mut self, g: usize) {
         while self.goals.len() > g {
             let goal = self.goals.pop().expect("goal");
+            self.link_removed(None, goal.id);
             let slot = goal.slot;
             self.remove_operator(slot);
             let level = goal.level;
@@ -423,6 +425,7 @@ impl Agent {
                 if g + 1 < self.goals.len() {
                     self.remove_goals_from(g + 1);
                 }
+                self.ownership();
                 self.flush_wm();
                 return false;
             }
@@ -468,6 +471,7 @@ impl Agent {
                 if g == highest || self.may_fire_below(p, change_level) {
                     let p: Pending = self.take_pending(i);
                     fired.push(self.fire(p));
+                    fired.append(&mut self.new_justifications);
                 }
             }
             if any && level > next_change_level {
@@ -545,8 +549,20 @@ impl Agent {
                 return;
             }
             let Some(active) = self.highest_active(0, apply) else {
-                // Only retractions whose goal is gone.
-                self.retractions.retain(|r| r.1 != 0);
+                // Only retractions whose goal is gone: an elaboration cycle of their own
+                // (Soar's nil-goal retractions, "active level 0").
+                let mut i = self.retractions.len();
+                while i > 0 {
+                    i -= 1;
+                    if self.retractions[i].1 == 0 {
+                        let (k, _) = self.retractions.remove(i);
+                        self.retract_instantiation(k);
+                    }
+                }
+                self.working_memory_phase();
+                self.stats.elaboration_cycles += 1;
+                self.e_cycles_this_phase += 1;
+                previous = None;
                 continue;
             };
             let level = self.goals[active].level;
@@ -617,6 +633,7 @@ impl Agent {
         match p {
             Phase::Input => {
                 env.input(self);
+                self.ownership();
                 self.flush_wm();
                 self.phase = Phase::Propose;
             }
@@ -627,8 +644,10 @@ impl Agent {
             Phase::Decide => {
                 self.stats.decisions += 1;
                 self.decide_context_slots();
+                self.ownership();
                 self.flush_wm();
                 self.decide_non_context_slots();
+                self.ownership();
                 self.flush_wm();
                 self.phase = Phase::Apply;
             }
@@ -638,6 +657,7 @@ impl Agent {
             }
             Phase::Output => {
                 env.output(self);
+                self.ownership();
                 self.flush_wm();
                 self.cycles += 1;
                 self.phase = Phase::Input;

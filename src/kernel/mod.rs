@@ -14,8 +14,10 @@ pub mod bench;
 mod cycle;
 pub mod exploration;
 pub mod load;
+mod ownership;
 pub mod prefs;
 pub mod production;
+mod results;
 pub mod rhs;
 
 pub use agent::{Agent, Known, Phase, Settings, Stats, StopReason};

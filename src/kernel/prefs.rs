@@ -39,9 +39,9 @@ pub struct Pref {
     pub production: usize,
     /// Whether it is in preference memory.
     pub in_tm: bool,
-    /// For an i-supported result: the timetags of the superstate WMEs it was derived from
-    /// (its justification). It stays while they all do, independent of the substate.
-    pub justification: Option<Box<[u64]>>,
+    /// The record of the substate instantiation (or justification) that made it, for
+    /// backtracing; it outlives the instantiation's retraction (see `results.rs`).
+    pub origin: Option<u64>,
 }
 
 /// All preferences and WMEs for one `(id ^attr)`.
@@ -320,12 +320,12 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
 /// slot can hold thousands of them (CountTest).
 pub fn non_context_values(slot: &Slot, prefs: &[Option<Pref>]) -> Vec<PrefId> {
     let p = |id: &PrefId| prefs[id.0 as usize].as_ref().expect("live preference");
-    let rejected: std::collections::HashSet<Symbol> = slot
+    let rejected: crate::rete::store::FxSet<Symbol> = slot
         .of(PrefType::Reject)
         .iter()
         .map(|r| p(r).value)
         .collect();
-    let mut seen = std::collections::HashSet::new();
+    let mut seen = crate::rete::store::FxSet::default();
     let mut out: Vec<PrefId> = Vec::new();
     for a in slot.of(PrefType::Acceptable) {
         let v = p(a).value;
