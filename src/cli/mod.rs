@@ -8,6 +8,7 @@ pub mod check;
 pub mod conformance;
 pub mod hrta;
 pub mod run;
+pub mod study;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -53,6 +54,12 @@ pub enum Command {
     /// Manual steps with the graph-based planner and without (scenario 2, models of types
     /// 2–4), averaged over seeds and supplies, as a table.
     PlannerEffect(Box<assemble::EffectArgs>),
+    /// Simulation studies: run a study file, merge shards, write the report.
+    Study {
+        /// What to do.
+        #[command(subcommand)]
+        command: study::StudyCommand,
+    },
 }
 
 /// Parse the process arguments, run the command and return its exit code.
@@ -80,5 +87,6 @@ pub fn main() -> ExitCode {
         Command::Compare(args) => assemble::compare(&args),
         Command::Demo => assemble::demo(),
         Command::PlannerEffect(args) => assemble::effect(&args),
+        Command::Study { command } => study::run(command),
     }
 }

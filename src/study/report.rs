@@ -1,0 +1,709 @@
+//! `cognicell study report`: paper 1's analyses of a study's CSV as Markdown tables and SVG
+//! plots (Figure 5: state graphs, Figure 6: assembly time, Figure 7: manual steps), plus the
+//! paired comparison of manual steps with the planner and without.
+
+use super::{StudyError, Table, read_dirs};
+use plotters::prelude::*;
+use rand::RngExt;
+use rand::SeedableRng;
+use rand::rngs::ChaCha8Rng;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// One run, as the report needs it.
+#[derive(Clone, Debug)]
+struct Run {
+    model: String,
+    mtype: u8,
+    size: usize,
+    levels: String,
+    supply: String,
+    k: usize,
+    planner: bool,
+    seed: String,
+    nodes: Option<f64>,
+    graph_s: Option<f64>,
+    prepare_s: Option<f64>,
+    kernel_s: Option<f64>,
+    planner_s: Option<f64>,
+    complete: Option<bool>,
+    refused: Option<f64>,
+    manual: Option<f64>,
+    positions: Vec<f64>,
+}
+
+fn runs(t: &Table) -> Result<Vec<Run>, StudyError> {
+    let need = |n: &str| {
+        t.col(n)
+            .ok_or_else(|| StudyError::Input(format!("the CSV has no `{n}` column")))
+    };
+    let (model, mtype, size, levels, supply, k, planner, seed) = (
+        need("model")?,
+        need("type")?,
+        need("size")?,
+        need("levels")?,
+        need("supply")?,
+        need("k")?,
+        need("planner")?,
+        need("seed")?,
+    );
+    let opt = |n: &str| t.col(n);
+    let (nodes, graph_s, prep, kern, plan, complete, refused, manual, pos) = (
+        opt("graph_nodes"),
+        opt("graph_seconds"),
+        opt("prepare_seconds"),
+        opt("kernel_seconds"),
+        opt("planner_seconds"),
+        opt("complete"),
+        opt("refused"),
+        opt("manual_steps"),
+        opt("manual_positions"),
+    );
+    let f = |r: &[String], c: Option<usize>| c.and_then(|c| r[c].parse::<f64>().ok());
+    Ok(t.rows
+        .iter()
+        .map(|r| Run {
+            model: r[model].clone(),
+            mtype: r[mtype].parse().unwrap_or(0),
+            size: r[size].parse().unwrap_or(0),
+            levels: r[levels].clone(),
+            supply: r[supply].clone(),
+            k: r[k].parse().unwrap_or(0),
+            planner: r[planner] == "on",
+            seed: r[seed].clone(),
+            nodes: f(r, nodes),
+            graph_s: f(r, graph_s),
+            prepare_s: f(r, prep),
+            kernel_s: f(r, kern),
+            planner_s: f(r, plan),
+            complete: complete.map(|c| r[c] == "true"),
+            refused: f(r, refused),
+            manual: f(r, manual),
+            positions: {
+                let size: f64 = r[size].parse().unwrap_or(1.0);
+                pos.map(|c| {
+                    r[c].split_whitespace()
+                        .filter_map(|p| p.parse::<f64>().ok())
+                        .map(|p| p / size.max(1.0))
+                        .collect()
+                })
+                .unwrap_or_default()
+            },
+        })
+        .collect())
+}
+
+fn mean(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+fn sd(v: &[f64]) -> Option<f64> {
+    let m = mean(v)?;
+    (v.len() > 1)
+        .then(|| (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt())
+}
+
+fn fmt(v: Option<f64>, d: usize) -> String {
+    v.map_or("–".into(), |x| format!("{x:.d$}"))
+}
+
+/// The paired comparison of manual steps, planner on vs off.
+#[derive(Clone, Debug)]
+pub struct Paired {
+    /// Pairs (same model, levels, supply, k, seed).
+    pub n: usize,
+    /// Mean manual steps without the planner.
+    pub off: f64,
+    /// With it.
+    pub on: f64,
+    /// Mean difference on − off.
+    pub diff: f64,
+    /// Standardized mean difference d_z = mean / sd of the differences.
+    pub dz: Option<f64>,
+    /// 95 % bootstrap confidence interval of the mean difference.
+    pub ci: (f64, f64),
+    /// Pairs where the planner gave fewer, equal, more manual steps.
+    pub fewer_equal_more: (usize, usize, usize),
+}
+
+/// Mean of `diffs`, effect size and a seeded percentile-bootstrap 95 % CI.
+pub fn paired(off: &[f64], on: &[f64], resamples: usize, seed: u64) -> Option<Paired> {
+    if off.is_empty() || off.len() != on.len() {
+        return None;
+    }
+    let d: Vec<f64> = on.iter().zip(off).map(|(a, b)| a - b).collect();
+    let n = d.len();
+    let m = mean(&d)?;
+    let dz = sd(&d).filter(|s| *s > 0.0).map(|s| m / s);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut means: Vec<f64> = (0..resamples)
+        .map(|_| (0..n).map(|_| d[rng.random_range(0..n)]).sum::<f64>() / n as f64)
+        .collect();
+    means.sort_by(f64::total_cmp);
+    let q = |p: f64| means[((p * (means.len() - 1) as f64).round() as usize).min(means.len() - 1)];
+    let ci = if means.is_empty() {
+        (m, m)
+    } else {
+        (q(0.025), q(0.975))
+    };
+    Some(Paired {
+        n,
+        off: mean(off)?,
+        on: mean(on)?,
+        diff: m,
+        dz,
+        ci,
+        fewer_equal_more: (
+            d.iter().filter(|x| **x < 0.0).count(),
+            d.iter().filter(|x| **x == 0.0).count(),
+            d.iter().filter(|x| **x > 0.0).count(),
+        ),
+    })
+}
+
+type Series = (String, Vec<(f64, f64)>);
+
+const COLORS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+fn draw_err(e: impl std::fmt::Display) -> StudyError {
+    StudyError::Runtime(format!("plot: {e}"))
+}
+
+/// Draw line series in one panel.
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+    series: &[Series],
+    log_y: bool,
+) -> Result<(), StudyError>
+where
+    DB::ErrorType: 'static,
+{
+    let pts: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.1.iter().copied())
+        .filter(|p| p.1.is_finite() && (!log_y || p.1 > 0.0))
+        .collect();
+    if pts.is_empty() {
+        return Ok(());
+    }
+    let (x0, x1) = pts
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.0), b.max(p.0)));
+    let (y0, y1) = pts
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), p| (a.min(p.1), b.max(p.1)));
+    let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
+    let mut b = ChartBuilder::on(area);
+    b.caption(title, ("sans-serif", 16))
+        .margin(8)
+        .x_label_area_size(36)
+        .y_label_area_size(60);
+    macro_rules! body {
+        ($chart:expr) => {{
+            let mut chart = $chart;
+            chart
+                .configure_mesh()
+                .x_desc(xlabel)
+                .y_desc(ylabel)
+                .draw()
+                .map_err(draw_err)?;
+            for (i, (name, s)) in series.iter().enumerate() {
+                let c = COLORS[i % COLORS.len()];
+                let s: Vec<(f64, f64)> = s
+                    .iter()
+                    .copied()
+                    .filter(|p| p.1.is_finite() && (!log_y || p.1 > 0.0))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(s.clone(), c.stroke_width(2)))
+                    .map_err(draw_err)?
+                    .label(name.clone())
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
+                    });
+                chart
+                    .draw_series(s.iter().map(|p| Circle::new(*p, 3, c.filled())))
+                    .map_err(draw_err)?;
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()
+                .map_err(draw_err)?;
+        }};
+    }
+    if log_y {
+        let (lo, hi) = (y0 / 2.0, y1 * 2.0);
+        body!(
+            b.build_cartesian_2d(x0..x1, (lo..hi).log_scale())
+                .map_err(draw_err)?
+        );
+    } else {
+        let hi = if y1 > 0.0 { y1 * 1.1 } else { 1.0 };
+        body!(b.build_cartesian_2d(x0..x1, 0.0..hi).map_err(draw_err)?);
+    }
+    Ok(())
+}
+
+/// Panels side by side in one SVG file.
+fn svg(path: &Path, panels: &[(String, &str, &str, Vec<Series>, bool)]) -> Result<(), StudyError> {
+    let w = 520 * panels.len() as u32;
+    let root = SVGBackend::new(path, (w, 420)).into_drawing_area();
+    root.fill(&WHITE).map_err(draw_err)?;
+    let areas = root.split_evenly((1, panels.len()));
+    for (a, (t, x, y, s, log)) in areas.iter().zip(panels) {
+        panel(a, t, x, y, s, *log)?;
+    }
+    root.present().map_err(draw_err)?;
+    Ok(())
+}
+
+fn group<K: Ord, F: Fn(&Run) -> Option<f64>>(
+    runs: &[&Run],
+    key: impl Fn(&Run) -> K,
+    val: F,
+) -> BTreeMap<K, Vec<f64>> {
+    let mut m: BTreeMap<K, Vec<f64>> = BTreeMap::new();
+    for r in runs {
+        if let Some(v) = val(r) {
+            m.entry(key(r)).or_default().push(v);
+        }
+    }
+    m
+}
+
+fn time_ms(r: &Run) -> Option<f64> {
+    Some((r.kernel_s? + r.planner_s.unwrap_or(0.0)) * 1e3)
+}
+
+/// What the report wrote.
+#[derive(Clone, Debug)]
+pub struct ReportOutput {
+    /// The Markdown file.
+    pub markdown: PathBuf,
+    /// The SVG files.
+    pub svgs: Vec<PathBuf>,
+    /// Runs read.
+    pub runs: usize,
+}
+
+/// Read the CSVs of `dir` and write `report.md` and the figures into `out`.
+pub fn report(dir: &Path, out: &Path, title: &str) -> Result<ReportOutput, StudyError> {
+    let table = read_dirs(&[dir.to_path_buf()])?;
+    let all = runs(&table)?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| StudyError::Runtime(format!("{}: {e}", out.display())))?;
+    let mut md = String::new();
+    let mut svgs = Vec::new();
+    let refs: Vec<&Run> = all.iter().collect();
+    let sets: Vec<String> = {
+        let mut v: Vec<String> = Vec::new();
+        for r in &all {
+            if !v.contains(&r.levels) {
+                v.push(r.levels.clone());
+            }
+        }
+        v
+    };
+    let _ = writeln!(md, "# {title}\n");
+    let _ = writeln!(
+        md,
+        "{} runs: {} models, level sets {}, supplies {}, k = {}…{}.\n",
+        all.len(),
+        group(&refs, |r| r.model.clone(), |_| Some(0.0)).len(),
+        sets.join(", "),
+        group(&refs, |r| r.supply.clone(), |_| Some(0.0))
+            .keys()
+            .cloned()
+            .collect::<Vec<_>>()
+            .join(", "),
+        all.iter().map(|r| r.k).min().unwrap_or(0),
+        all.iter().map(|r| r.k).max().unwrap_or(0),
+    );
+
+    // Correctness.
+    let _ = writeln!(md, "## Correctness\n");
+    let _ = writeln!(
+        md,
+        "| level set | planner | runs | complete | refused commands |"
+    );
+    let _ = writeln!(md, "|---|---|---:|---:|---:|");
+    for s in &sets {
+        for p in [false, true] {
+            let rs: Vec<&&Run> = refs
+                .iter()
+                .filter(|r| &r.levels == s && r.planner == p)
+                .collect();
+            if rs.is_empty() {
+                continue;
+            }
+            let _ = writeln!(
+                md,
+                "| {s} | {} | {} | {} | {} |",
+                if p { "on" } else { "off" },
+                rs.len(),
+                rs.iter().filter(|r| r.complete == Some(true)).count(),
+                rs.iter().filter_map(|r| r.refused).sum::<f64>()
+            );
+        }
+    }
+    let _ = writeln!(md);
+
+    // Figure 5: state graphs per model (one value per model and level set).
+    let _ = writeln!(md, "## Figure 5: state graphs\n");
+    let mut fig5: Vec<(String, &str, &str, Vec<Series>, bool)> = Vec::new();
+    for s in &sets {
+        let rs: Vec<&Run> = refs.iter().copied().filter(|r| &r.levels == s).collect();
+        let nodes = group(&rs, |r| (r.mtype, r.size), |r| r.nodes);
+        if nodes.is_empty() {
+            continue;
+        }
+        let secs = group(&rs, |r| (r.mtype, r.size), |r| r.graph_s);
+        let prep = group(
+            &rs,
+            |r| (r.mtype, r.size),
+            |r| r.prepare_s.filter(|_| r.planner),
+        );
+        let _ = writeln!(md, "Level set `{s}`:\n");
+        let _ = writeln!(
+            md,
+            "| type | size | nodes | counting, ms | planner preparation, ms |"
+        );
+        let _ = writeln!(md, "|---:|---:|---:|---:|---:|");
+        let mut by_type_n: BTreeMap<u8, Vec<(f64, f64)>> = BTreeMap::new();
+        let mut by_type_t: BTreeMap<u8, Vec<(f64, f64)>> = BTreeMap::new();
+        for ((t, size), v) in &nodes {
+            let n = v[0];
+            let gs = secs.get(&(*t, *size)).and_then(|v| mean(v));
+            let ps = prep.get(&(*t, *size)).and_then(|v| mean(v));
+            let _ = writeln!(
+                md,
+                "| {t} | {size} | {n:.0} | {} | {} |",
+                fmt(gs.map(|x| x * 1e3), 3),
+                fmt(ps.map(|x| x * 1e3), 1)
+            );
+            by_type_n.entry(*t).or_default().push((*size as f64, n));
+            if let Some(g) = gs {
+                by_type_t
+                    .entry(*t)
+                    .or_default()
+                    .push((*size as f64, g * 1e3));
+            }
+        }
+        let _ = writeln!(md);
+        let ser = |m: &BTreeMap<u8, Vec<(f64, f64)>>| -> Vec<Series> {
+            m.iter()
+                .map(|(t, v)| (format!("type {t}"), v.clone()))
+                .collect()
+        };
+        if fig5.is_empty() {
+            fig5.push((
+                format!("state-graph nodes ({s})"),
+                "components",
+                "nodes",
+                ser(&by_type_n),
+                true,
+            ));
+            fig5.push((
+                format!("counting time ({s})"),
+                "components",
+                "ms",
+                ser(&by_type_t),
+                true,
+            ));
+        }
+    }
+    if !fig5.is_empty() {
+        let p = out.join("fig5-state-graphs.svg");
+        svg(&p, &fig5)?;
+        let _ = writeln!(md, "![Figure 5](fig5-state-graphs.svg)\n");
+        svgs.push(p);
+    }
+
+    // Figure 6: assembly time.
+    let _ = writeln!(
+        md,
+        "## Figure 6: assembly time (kernel + planner CPU per run)\n"
+    );
+    let keyname = |p: bool, s: &str| format!("{} {s}", if p { "planner" } else { "kernel alone" });
+    let by_size = group(&refs, |r| (r.planner, r.supply.clone(), r.size), time_ms);
+    let max_size = all.iter().map(|r| r.size).max().unwrap_or(0);
+    let largest: Vec<&Run> = refs
+        .iter()
+        .copied()
+        .filter(|r| r.size == max_size)
+        .collect();
+    let by_k = group(&largest, |r| (r.planner, r.supply.clone(), r.k), time_ms);
+    let to_series = |m: &BTreeMap<(bool, String, usize), Vec<f64>>| -> Vec<Series> {
+        let mut s: BTreeMap<(bool, String), Vec<(f64, f64)>> = BTreeMap::new();
+        for ((p, sup, x), v) in m {
+            if let Some(y) = mean(v) {
+                s.entry((*p, sup.clone())).or_default().push((*x as f64, y));
+            }
+        }
+        s.into_iter()
+            .map(|((p, sup), v)| (keyname(p, &sup), v))
+            .collect()
+    };
+    let s6a = to_series(&by_size);
+    let s6b = to_series(&by_k);
+    if !s6a.is_empty() {
+        let _ = writeln!(
+            md,
+            "Mean CPU milliseconds per run (kernel, plus planner queries when on; the planner's one-time preparation per model is in Figure 5's table):\n"
+        );
+        let sizes: Vec<usize> = {
+            let mut v: Vec<usize> = all.iter().map(|r| r.size).collect();
+            v.sort();
+            v.dedup();
+            v
+        };
+        let _ = write!(md, "| series |");
+        for s in &sizes {
+            let _ = write!(md, " n={s} |");
+        }
+        let _ = writeln!(md);
+        let _ = writeln!(md, "|---|{}", "---:|".repeat(sizes.len()));
+        for (name, v) in &s6a {
+            let _ = write!(md, "| {name} |");
+            for s in &sizes {
+                let y = v.iter().find(|p| p.0 == *s as f64).map(|p| p.1);
+                let _ = write!(md, " {} |", fmt(y, 2));
+            }
+            let _ = writeln!(md);
+        }
+        let _ = writeln!(md);
+        let over = |p: bool| {
+            mean(
+                &refs
+                    .iter()
+                    .filter(|r| r.planner == p)
+                    .filter_map(|r| time_ms(r))
+                    .collect::<Vec<_>>(),
+            )
+        };
+        let qtime = mean(
+            &refs
+                .iter()
+                .filter(|r| r.planner)
+                .filter_map(|r| r.planner_s.map(|x| x * 1e3))
+                .collect::<Vec<_>>(),
+        );
+        let _ = writeln!(
+            md,
+            "Over all runs: {} ms without the planner, {} ms with it (of which planner queries {} ms).\n",
+            fmt(over(false), 2),
+            fmt(over(true), 2),
+            fmt(qtime, 2)
+        );
+        let p = out.join("fig6-assembly-time.svg");
+        svg(
+            &p,
+            &[
+                (
+                    "assembly time vs size (mean over k, types)".into(),
+                    "components",
+                    "ms per run",
+                    s6a,
+                    false,
+                ),
+                (
+                    format!("assembly time vs k (size {max_size})"),
+                    "k (components fed at a time)",
+                    "ms per run",
+                    s6b,
+                    false,
+                ),
+            ],
+        )?;
+        let _ = writeln!(md, "![Figure 6](fig6-assembly-time.svg)\n");
+        svgs.push(p);
+    }
+
+    // Figure 7: manual steps, for level sets where any run had a manual step.
+    let _ = writeln!(md, "## Figure 7: manual steps\n");
+    let manual_sets: Vec<&String> = sets
+        .iter()
+        .filter(|s| {
+            refs.iter()
+                .any(|r| &r.levels == *s && r.manual.unwrap_or(0.0) > 0.0)
+        })
+        .collect();
+    if manual_sets.is_empty() {
+        let _ = writeln!(md, "No run had a manual step.\n");
+    }
+    let mut fig7: Vec<(String, &str, &str, Vec<Series>, bool)> = Vec::new();
+    for s in &manual_sets {
+        let rs: Vec<&Run> = refs.iter().copied().filter(|r| &r.levels == *s).collect();
+        let m = group(&rs, |r| (r.planner, r.size), |r| r.manual);
+        let _ = writeln!(md, "Level set `{s}`: mean manual steps per run\n");
+        let _ = writeln!(md, "| size | planner off | planner on | change |");
+        let _ = writeln!(md, "|---:|---:|---:|---:|");
+        let sizes: Vec<usize> = {
+            let mut v: Vec<usize> = rs.iter().map(|r| r.size).collect();
+            v.sort();
+            v.dedup();
+            v
+        };
+        let (mut soff, mut son) = (Vec::new(), Vec::new());
+        for size in &sizes {
+            let off = m.get(&(false, *size)).and_then(|v| mean(v));
+            let on = m.get(&(true, *size)).and_then(|v| mean(v));
+            let ch = match (off, on) {
+                (Some(a), Some(b)) if a > 0.0 => Some((b - a) / a * 100.0),
+                _ => None,
+            };
+            let _ = writeln!(
+                md,
+                "| {size} | {} | {} | {} % |",
+                fmt(off, 2),
+                fmt(on, 2),
+                fmt(ch, 1)
+            );
+            if let Some(v) = off {
+                soff.push((*size as f64, v));
+            }
+            if let Some(v) = on {
+                son.push((*size as f64, v));
+            }
+        }
+        let _ = writeln!(md);
+        // By type.
+        let bt = group(&rs, |r| (r.mtype, r.planner), |r| r.manual);
+        let _ = writeln!(md, "| type | planner off | planner on | change |");
+        let _ = writeln!(md, "|---:|---:|---:|---:|");
+        let types: Vec<u8> = {
+            let mut v: Vec<u8> = rs.iter().map(|r| r.mtype).collect();
+            v.sort();
+            v.dedup();
+            v
+        };
+        for t in types {
+            let off = bt.get(&(t, false)).and_then(|v| mean(v));
+            let on = bt.get(&(t, true)).and_then(|v| mean(v));
+            let ch = match (off, on) {
+                (Some(a), Some(b)) if a > 0.0 => Some((b - a) / a * 100.0),
+                _ => None,
+            };
+            let _ = writeln!(
+                md,
+                "| {t} | {} | {} | {} % |",
+                fmt(off, 2),
+                fmt(on, 2),
+                fmt(ch, 1)
+            );
+        }
+        let _ = writeln!(md);
+        // Positions.
+        let pos = |p: bool| -> Vec<f64> {
+            rs.iter()
+                .filter(|r| r.planner == p)
+                .flat_map(|r| r.positions.iter().copied())
+                .collect()
+        };
+        let (poff, pon) = (pos(false), pos(true));
+        let _ = writeln!(
+            md,
+            "Position of a manual step in the sequence (1 = the last step), pooled: without the planner mean {} (sd {}, {} steps), with it mean {} (sd {}, {} steps).\n",
+            fmt(mean(&poff), 3),
+            fmt(sd(&poff), 3),
+            poff.len(),
+            fmt(mean(&pon), 3),
+            fmt(sd(&pon), 3),
+            pon.len()
+        );
+        let hist = |v: &[f64]| -> Vec<(f64, f64)> {
+            let mut b = [0usize; 10];
+            for x in v {
+                b[(((x - 1e-9) * 10.0).floor().max(0.0) as usize).min(9)] += 1;
+            }
+            let n = v.len().max(1) as f64;
+            b.iter()
+                .enumerate()
+                .map(|(i, c)| ((i as f64 + 0.5) / 10.0, *c as f64 / n))
+                .collect()
+        };
+        // Paired comparison.
+        let mut pairs: BTreeMap<(String, String, usize, String), [Option<f64>; 2]> =
+            BTreeMap::new();
+        for r in &rs {
+            if let Some(v) = r.manual {
+                let e = pairs
+                    .entry((r.model.clone(), r.supply.clone(), r.k, r.seed.clone()))
+                    .or_default();
+                let slot = &mut e[r.planner as usize];
+                if slot.is_none() {
+                    *slot = Some(v);
+                }
+            }
+        }
+        let (off, on): (Vec<f64>, Vec<f64>) = pairs
+            .values()
+            .filter_map(|[a, b]| Some(((*a)?, (*b)?)))
+            .unzip();
+        if let Some(p) = paired(&off, &on, 2000, 1) {
+            let _ = writeln!(
+                md,
+                "Paired comparison (same model, supply, k and seed; planner on − off): {} pairs, mean manual steps {:.3} → {:.3}, difference {:.3} (95 % bootstrap CI {:.3} … {:.3}, 2000 resamples, seed 1), {} % change, effect size d_z = {}; the planner gave fewer manual steps in {}, as many in {}, more in {} pairs.\n",
+                p.n,
+                p.off,
+                p.on,
+                p.diff,
+                p.ci.0,
+                p.ci.1,
+                fmt((p.off > 0.0).then(|| p.diff / p.off * 100.0), 1),
+                fmt(p.dz, 2),
+                p.fewer_equal_more.0,
+                p.fewer_equal_more.1,
+                p.fewer_equal_more.2
+            );
+        }
+        if fig7.is_empty() {
+            fig7.push((
+                format!("mean manual steps ({s})"),
+                "components",
+                "manual steps per run",
+                vec![("planner off".into(), soff), ("planner on".into(), son)],
+                false,
+            ));
+            fig7.push((
+                format!("positions of manual steps ({s})"),
+                "position in the sequence (fraction)",
+                "share of manual steps",
+                vec![
+                    ("planner off".into(), hist(&poff)),
+                    ("planner on".into(), hist(&pon)),
+                ],
+                false,
+            ));
+        }
+    }
+    if !fig7.is_empty() {
+        let p = out.join("fig7-manual-steps.svg");
+        svg(&p, &fig7)?;
+        let _ = writeln!(md, "![Figure 7](fig7-manual-steps.svg)\n");
+        svgs.push(p);
+    }
+    let mdp = out.join("report.md");
+    std::fs::write(&mdp, md).map_err(|e| StudyError::Runtime(format!("{}: {e}", mdp.display())))?;
+    Ok(ReportOutput {
+        markdown: mdp,
+        svgs,
+        runs: all.len(),
+    })
+}
