@@ -94,7 +94,9 @@ pub const FACTORS: [&str; 10] = [
 ];
 
 /// The measures a study can record, in CSV order.
-pub const MEASURES: [&str; 17] = [
+pub const MEASURES: [&str; 19] = [
+    "basic_nodes",
+    "basic_seconds",
     "graph_nodes",
     "graph_edges",
     "graph_seconds",
@@ -115,7 +117,8 @@ pub const MEASURES: [&str; 17] = [
 ];
 
 /// Columns that hold times (they differ between two runs of the same cell).
-pub const TIMING: [&str; 5] = [
+pub const TIMING: [&str; 6] = [
+    "basic_seconds",
     "graph_seconds",
     "prepare_seconds",
     "kernel_seconds",
@@ -441,6 +444,7 @@ struct GraphInfo {
 }
 
 struct Caches {
+    basic: Vec<OnceLock<Result<GraphInfo, String>>>,
     graphs: Vec<OnceLock<Result<GraphInfo, String>>>,
     planners: Vec<OnceLock<Result<Arc<Planner>, String>>>,
 }
@@ -452,13 +456,22 @@ impl Study {
         names
     }
 
-    fn graph(&self, caches: &Caches, c: &Cell) -> Result<GraphInfo, String> {
-        let slot = &caches.graphs[c.model * self.level_sets.len() + c.levels];
+    /// The state graph under the basic rule alone (`basic = true`, paper 1's Figure 5) or
+    /// under the criteria the planner uses for the cell's level set.
+    fn graph(&self, caches: &Caches, c: &Cell, basic: bool) -> Result<GraphInfo, String> {
+        let slot = if basic {
+            &caches.basic[c.model]
+        } else {
+            &caches.graphs[c.model * self.level_sets.len() + c.levels]
+        };
         slot.get_or_init(|| {
-            let source = self
-                .rules
-                .criteria_for(&self.planner_names(c.levels))
-                .unwrap_or(CriteriaSource::Builtin("basic".into()));
+            let source = if basic {
+                CriteriaSource::Builtin("basic".into())
+            } else {
+                self.rules
+                    .criteria_for(&self.planner_names(c.levels))
+                    .unwrap_or(CriteriaSource::Builtin("basic".into()))
+            };
             let criteria = source.load().map_err(|e| e.to_string())?;
             let s = enumerate(
                 &self.models[c.model].product,
@@ -495,7 +508,12 @@ impl Study {
         let start = std::time::Instant::now();
         let model = &self.models[c.model];
         let g = if self.measures.iter().any(|m| m.starts_with("graph_")) {
-            Some(self.graph(caches, c)?)
+            Some(self.graph(caches, c, false)?)
+        } else {
+            None
+        };
+        let b = if self.measures.iter().any(|m| m.starts_with("basic_")) {
+            Some(self.graph(caches, c, true)?)
         } else {
             None
         };
@@ -528,6 +546,10 @@ impl Study {
         let mut row = self.factor_values(c);
         for m in &self.measures {
             row.push(match *m {
+                "basic_nodes" => b.as_ref().map_or(String::new(), |g| g.nodes.to_string()),
+                "basic_seconds" => b
+                    .as_ref()
+                    .map_or(String::new(), |g| format!("{:.6}", g.seconds)),
                 "graph_nodes" => g.as_ref().map_or(String::new(), |g| g.nodes.to_string()),
                 "graph_edges" => g.as_ref().map_or(String::new(), |g| g.edges.to_string()),
                 "graph_seconds" => g
@@ -674,6 +696,7 @@ pub fn run(study: &Study, opts: &RunOptions) -> Result<RunSummary, StudyError> {
         .collect();
     let n_slots = study.models.len() * study.level_sets.len();
     let caches = Caches {
+        basic: (0..study.models.len()).map(|_| OnceLock::new()).collect(),
         graphs: (0..n_slots).map(|_| OnceLock::new()).collect(),
         planners: (0..n_slots).map(|_| OnceLock::new()).collect(),
     };

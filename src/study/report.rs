@@ -22,8 +22,9 @@ struct Run {
     k: usize,
     planner: bool,
     seed: String,
+    basic_nodes: Option<f64>,
+    basic_s: Option<f64>,
     nodes: Option<f64>,
-    graph_s: Option<f64>,
     prepare_s: Option<f64>,
     kernel_s: Option<f64>,
     planner_s: Option<f64>,
@@ -49,9 +50,10 @@ fn runs(t: &Table) -> Result<Vec<Run>, StudyError> {
         need("seed")?,
     );
     let opt = |n: &str| t.col(n);
-    let (nodes, graph_s, prep, kern, plan, complete, refused, manual, pos) = (
+    let (basic_nodes, basic_s, nodes, prep, kern, plan, complete, refused, manual, pos) = (
+        opt("basic_nodes"),
+        opt("basic_seconds"),
         opt("graph_nodes"),
-        opt("graph_seconds"),
         opt("prepare_seconds"),
         opt("kernel_seconds"),
         opt("planner_seconds"),
@@ -72,8 +74,9 @@ fn runs(t: &Table) -> Result<Vec<Run>, StudyError> {
             k: r[k].parse().unwrap_or(0),
             planner: r[planner] == "on",
             seed: r[seed].clone(),
+            basic_nodes: f(r, basic_nodes),
+            basic_s: f(r, basic_s),
             nodes: f(r, nodes),
-            graph_s: f(r, graph_s),
             prepare_s: f(r, prep),
             kernel_s: f(r, kern),
             planner_s: f(r, plan),
@@ -287,6 +290,23 @@ fn group<K: Ord, F: Fn(&Run) -> Option<f64>>(
     m
 }
 
+/// Manual steps of the pairs in `rs` (same model, supply, k, seed; planner off and on).
+fn pairs_of(rs: &[&Run]) -> (Vec<f64>, Vec<f64>) {
+    let mut pairs: BTreeMap<(&str, &str, usize, &str), [Option<f64>; 2]> = BTreeMap::new();
+    for r in rs {
+        if let Some(v) = r.manual {
+            let e = pairs
+                .entry((&r.model, &r.supply, r.k, &r.seed))
+                .or_default();
+            e[r.planner as usize].get_or_insert(v);
+        }
+    }
+    pairs
+        .values()
+        .filter_map(|[a, b]| Some(((*a)?, (*b)?)))
+        .unzip()
+}
+
 fn time_ms(r: &Run) -> Option<f64> {
     Some((r.kernel_s? + r.planner_s.unwrap_or(0.0)) * 1e3)
 }
@@ -364,73 +384,97 @@ pub fn report(dir: &Path, out: &Path, title: &str) -> Result<ReportOutput, Study
     }
     let _ = writeln!(md);
 
-    // Figure 5: state graphs per model (one value per model and level set).
+    // Figure 5: state graphs per model: under the basic rule alone (as the paper) and under
+    // each level set's planning criteria (hard criteria such as adjacency remove states).
     let _ = writeln!(md, "## Figure 5: state graphs\n");
-    let mut fig5: Vec<(String, &str, &str, Vec<Series>, bool)> = Vec::new();
+    let basic_n = group(&refs, |r| (r.mtype, r.size), |r| r.basic_nodes);
+    let basic_t = group(&refs, |r| (r.mtype, r.size), |r| r.basic_s);
+    let set_n: Vec<BTreeMap<(u8, usize), Vec<f64>>> = sets
+        .iter()
+        .map(|s| {
+            group(
+                &refs,
+                |r| (r.mtype, r.size),
+                |r| r.nodes.filter(|_| &r.levels == s),
+            )
+        })
+        .collect();
+    let set_p: Vec<BTreeMap<(u8, usize), Vec<f64>>> = sets
+        .iter()
+        .map(|s| {
+            group(
+                &refs,
+                |r| (r.mtype, r.size),
+                |r| r.prepare_s.filter(|_| r.planner && &r.levels == s),
+            )
+        })
+        .collect();
+    let mut keys: Vec<(u8, usize)> = refs.iter().map(|r| (r.mtype, r.size)).collect();
+    keys.sort();
+    keys.dedup();
+    let _ = write!(md, "| type | size | nodes (basic rule) | counting, ms |");
     for s in &sets {
-        let rs: Vec<&Run> = refs.iter().copied().filter(|r| &r.levels == s).collect();
-        let nodes = group(&rs, |r| (r.mtype, r.size), |r| r.nodes);
-        if nodes.is_empty() {
-            continue;
-        }
-        let secs = group(&rs, |r| (r.mtype, r.size), |r| r.graph_s);
-        let prep = group(
-            &rs,
-            |r| (r.mtype, r.size),
-            |r| r.prepare_s.filter(|_| r.planner),
-        );
-        let _ = writeln!(md, "Level set `{s}`:\n");
-        let _ = writeln!(
-            md,
-            "| type | size | nodes | counting, ms | planner preparation, ms |"
-        );
-        let _ = writeln!(md, "|---:|---:|---:|---:|---:|");
-        let mut by_type_n: BTreeMap<u8, Vec<(f64, f64)>> = BTreeMap::new();
-        let mut by_type_t: BTreeMap<u8, Vec<(f64, f64)>> = BTreeMap::new();
-        for ((t, size), v) in &nodes {
-            let n = v[0];
-            let gs = secs.get(&(*t, *size)).and_then(|v| mean(v));
-            let ps = prep.get(&(*t, *size)).and_then(|v| mean(v));
-            let _ = writeln!(
+        let _ = write!(md, " nodes ({s}) | planner preparation ({s}), ms |");
+    }
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "|---:|---:|---:|---:|{}",
+        "---:|---:|".repeat(sets.len())
+    );
+    let first = |m: &BTreeMap<(u8, usize), Vec<f64>>, k: &(u8, usize)| {
+        m.get(k).and_then(|v| v.first().copied())
+    };
+    let avg = |m: &BTreeMap<(u8, usize), Vec<f64>>, k: &(u8, usize)| m.get(k).and_then(|v| mean(v));
+    let mut by_type_n: BTreeMap<u8, Vec<(f64, f64)>> = BTreeMap::new();
+    let mut by_type_t: BTreeMap<u8, Vec<(f64, f64)>> = BTreeMap::new();
+    for k in &keys {
+        let n = first(&basic_n, k);
+        let t = avg(&basic_t, k).map(|x| x * 1e3);
+        let _ = write!(md, "| {} | {} | {} | {} |", k.0, k.1, fmt(n, 0), fmt(t, 3));
+        for i in 0..sets.len() {
+            let _ = write!(
                 md,
-                "| {t} | {size} | {n:.0} | {} | {} |",
-                fmt(gs.map(|x| x * 1e3), 3),
-                fmt(ps.map(|x| x * 1e3), 1)
+                " {} | {} |",
+                fmt(first(&set_n[i], k), 0),
+                fmt(avg(&set_p[i], k).map(|x| x * 1e3), 1)
             );
-            by_type_n.entry(*t).or_default().push((*size as f64, n));
-            if let Some(g) = gs {
-                by_type_t
-                    .entry(*t)
-                    .or_default()
-                    .push((*size as f64, g * 1e3));
-            }
         }
         let _ = writeln!(md);
-        let ser = |m: &BTreeMap<u8, Vec<(f64, f64)>>| -> Vec<Series> {
-            m.iter()
-                .map(|(t, v)| (format!("type {t}"), v.clone()))
-                .collect()
-        };
-        if fig5.is_empty() {
-            fig5.push((
-                format!("state-graph nodes ({s})"),
-                "components",
-                "nodes",
-                ser(&by_type_n),
-                true,
-            ));
-            fig5.push((
-                format!("counting time ({s})"),
-                "components",
-                "ms",
-                ser(&by_type_t),
-                true,
-            ));
+        if let Some(n) = n {
+            by_type_n.entry(k.0).or_default().push((k.1 as f64, n));
+        }
+        if let Some(t) = t {
+            by_type_t.entry(k.0).or_default().push((k.1 as f64, t));
         }
     }
-    if !fig5.is_empty() {
+    let _ = writeln!(md);
+    let ser = |m: &BTreeMap<u8, Vec<(f64, f64)>>| -> Vec<Series> {
+        m.iter()
+            .map(|(t, v)| (format!("type {t}"), v.clone()))
+            .collect()
+    };
+    if !by_type_n.is_empty() {
         let p = out.join("fig5-state-graphs.svg");
-        svg(&p, &fig5)?;
+        svg(
+            &p,
+            &[
+                (
+                    "state-graph nodes (basic rule)".into(),
+                    "components",
+                    "nodes",
+                    ser(&by_type_n),
+                    true,
+                ),
+                (
+                    "counting time (basic rule)".into(),
+                    "components",
+                    "ms",
+                    ser(&by_type_t),
+                    true,
+                ),
+            ],
+        )?;
         let _ = writeln!(md, "![Figure 5](fig5-state-graphs.svg)\n");
         svgs.push(p);
     }
@@ -511,6 +555,31 @@ pub fn report(dir: &Path, out: &Path, title: &str) -> Result<ReportOutput, Study
             fmt(over(true), 2),
             fmt(qtime, 2)
         );
+        let ks: Vec<usize> = {
+            let mut v: Vec<usize> = largest.iter().map(|r| r.k).collect();
+            v.sort();
+            v.dedup();
+            v
+        };
+        let _ = writeln!(
+            md,
+            "At size {max_size}, by k (components fed at a time), ms per run:\n"
+        );
+        let _ = write!(md, "| series |");
+        for k in &ks {
+            let _ = write!(md, " k={k} |");
+        }
+        let _ = writeln!(md);
+        let _ = writeln!(md, "|---|{}", "---:|".repeat(ks.len()));
+        for (name, v) in &s6b {
+            let _ = write!(md, "| {name} |");
+            for k in &ks {
+                let y = v.iter().find(|p| p.0 == *k as f64).map(|p| p.1);
+                let _ = write!(md, " {} |", fmt(y, 1));
+            }
+            let _ = writeln!(md);
+        }
+        let _ = writeln!(md);
         let p = out.join("fig6-assembly-time.svg");
         svg(
             &p,
@@ -638,24 +707,31 @@ pub fn report(dir: &Path, out: &Path, title: &str) -> Result<ReportOutput, Study
                 .map(|(i, c)| ((i as f64 + 0.5) / 10.0, *c as f64 / n))
                 .collect()
         };
-        // Paired comparison.
-        let mut pairs: BTreeMap<(String, String, usize, String), [Option<f64>; 2]> =
-            BTreeMap::new();
-        for r in &rs {
-            if let Some(v) = r.manual {
-                let e = pairs
-                    .entry((r.model.clone(), r.supply.clone(), r.k, r.seed.clone()))
-                    .or_default();
-                let slot = &mut e[r.planner as usize];
-                if slot.is_none() {
-                    *slot = Some(v);
-                }
-            }
+        // Paired comparison, over the models that need the human at all (the paper leaves
+        // out size 4 and type 5 for this reason).
+        let needing: std::collections::BTreeSet<&str> = rs
+            .iter()
+            .filter(|r| r.manual.unwrap_or(0.0) > 0.0)
+            .map(|r| r.model.as_str())
+            .collect();
+        let excluded: std::collections::BTreeSet<&str> = rs
+            .iter()
+            .map(|r| r.model.as_str())
+            .filter(|m| !needing.contains(m))
+            .collect();
+        let rs_need: Vec<&Run> = rs
+            .iter()
+            .copied()
+            .filter(|r| needing.contains(r.model.as_str()))
+            .collect();
+        let (off, on) = pairs_of(&rs_need);
+        if !excluded.is_empty() {
+            let _ = writeln!(
+                md,
+                "Models without any manual step in any run (left out of the paired comparison): {}.\n",
+                excluded.iter().copied().collect::<Vec<_>>().join(", ")
+            );
         }
-        let (off, on): (Vec<f64>, Vec<f64>) = pairs
-            .values()
-            .filter_map(|[a, b]| Some(((*a)?, (*b)?)))
-            .unzip();
         if let Some(p) = paired(&off, &on, 2000, 1) {
             let _ = writeln!(
                 md,
@@ -671,6 +747,65 @@ pub fn report(dir: &Path, out: &Path, title: &str) -> Result<ReportOutput, Study
                 p.fewer_equal_more.0,
                 p.fewer_equal_more.1,
                 p.fewer_equal_more.2
+            );
+        }
+        let _ = writeln!(
+            md,
+            "| size | pairs | off | on | difference | 95 % CI | change | d_z | human position off (mean ± sd) | on |"
+        );
+        let _ = writeln!(md, "|---:|---:|---:|---:|---:|---|---:|---:|---|---|");
+        for size in &sizes {
+            let sub: Vec<&Run> = rs_need
+                .iter()
+                .copied()
+                .filter(|r| r.size == *size)
+                .collect();
+            let (a, b) = pairs_of(&sub);
+            let Some(p) = paired(&a, &b, 2000, 1) else {
+                continue;
+            };
+            let ps = |pl: bool| -> String {
+                let v: Vec<f64> = sub
+                    .iter()
+                    .filter(|r| r.planner == pl)
+                    .flat_map(|r| r.positions.iter().copied())
+                    .collect();
+                format!("{} ± {}", fmt(mean(&v), 2), fmt(sd(&v), 2))
+            };
+            let _ = writeln!(
+                md,
+                "| {size} | {} | {:.2} | {:.2} | {:.2} | {:.2} … {:.2} | {} % | {} | {} | {} |",
+                p.n,
+                p.off,
+                p.on,
+                p.diff,
+                p.ci.0,
+                p.ci.1,
+                fmt((p.off > 0.0).then(|| p.diff / p.off * 100.0), 1),
+                fmt(p.dz, 2),
+                ps(false),
+                ps(true)
+            );
+        }
+        let _ = writeln!(md);
+        let per_model = group(&rs_need, |r| (r.model.clone(), r.planner), |r| r.manual);
+        let mut best: Option<(String, f64)> = None;
+        for m in &needing {
+            let off = per_model.get(&(m.to_string(), false)).and_then(|v| mean(v));
+            let on = per_model.get(&(m.to_string(), true)).and_then(|v| mean(v));
+            if let (Some(a), Some(b)) = (off, on)
+                && a > 0.0
+            {
+                let ch = (b - a) / a * 100.0;
+                if best.as_ref().is_none_or(|x| ch < x.1) {
+                    best = Some((m.to_string(), ch));
+                }
+            }
+        }
+        if let Some((m, ch)) = best {
+            let _ = writeln!(
+                md,
+                "Largest reduction of the mean manual steps of one model: {ch:.1} % ({m}).\n"
             );
         }
         if fig7.is_empty() {
