@@ -93,7 +93,13 @@ pub const FACTORS: [&str; 10] = [
     "seed",
 ];
 
-/// The measures a study can record, in CSV order.
+/// The measures a study can record, in CSV order. `basic_*`: the model's state graph under
+/// the basic rule alone (paper 1's Figure 5; counted once per model); `graph_*`: under the
+/// planning criteria of the run's level set (hard criteria such as adjacency remove states);
+/// `prepare_seconds`: the planner's one-time preparation for the model (0 when off);
+/// `kernel_seconds`/`planner_seconds`: CPU time of the kernel and of the planner's queries;
+/// `manual_positions`: 1-based positions of the manual steps, space-separated; the `*_seconds`
+/// of counting and preparation are wall-clock, measured inside the parallel run.
 pub const MEASURES: [&str; 19] = [
     "basic_nodes",
     "basic_seconds",
