@@ -230,3 +230,51 @@ fn study_report_writes_the_tables_and_figures() {
         );
     }
 }
+
+#[test]
+fn shards_partition_the_design_for_any_count() {
+    let s = Study::load(Path::new("examples/studies/paper1.toml")).unwrap();
+    // 420 model/k pairs × 2 level sets × 2 supplies × planner off/on × 10 seeds.
+    assert_eq!(s.cells().len(), 420 * 2 * 2 * 2 * 10);
+    assert!(
+        s.cells()
+            .iter()
+            .all(|c| c.k <= s.models[c.model].product.len())
+    );
+    for n in [1, 2, 3, 7, 64] {
+        let mut seen = vec![0u8; s.cells().len()];
+        for i in 1..=n {
+            for c in s.shard(i, n) {
+                seen[c.index] += 1;
+            }
+        }
+        assert!(
+            seen.iter().all(|&x| x == 1),
+            "shards of {n} do not partition"
+        );
+    }
+}
+
+#[test]
+fn cli_shards_and_merge_equal_the_unsharded_cli_run() {
+    let d = tmp("cli-shards");
+    let (a, b) = (d.join("a"), d.join("b"));
+    cli()
+        .args(["study", "run", SMALL, "--jobs", "1", "--out"])
+        .arg(&a)
+        .assert()
+        .success();
+    for sh in ["1/2", "2/2"] {
+        cli()
+            .args(["study", "run", SMALL, "--shard", sh, "--out"])
+            .arg(&b)
+            .assert()
+            .success();
+    }
+    cli().args(["study", "merge"]).arg(&b).assert().success();
+    let (h, x) = read(&a.join("runs.csv"));
+    let (h2, y) = read(&b.join("runs.csv"));
+    assert_eq!(h, h2);
+    assert_eq!(x.len(), 8);
+    assert_eq!(untimed(&h, &x), untimed(&h, &y));
+}

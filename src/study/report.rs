@@ -182,6 +182,17 @@ fn draw_err(e: impl std::fmt::Display) -> StudyError {
     StudyError::Runtime(format!("plot: {e}"))
 }
 
+/// Axis numbers: plain below 10 000, powers of ten above.
+fn ylabel_fmt(v: &f64) -> String {
+    if v.abs() >= 1e4 {
+        format!("{v:.0e}")
+    } else if v.fract() == 0.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// Draw line series in one panel.
 fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
@@ -221,6 +232,8 @@ where
                 .configure_mesh()
                 .x_desc(xlabel)
                 .y_desc(ylabel)
+                .x_label_formatter(&ylabel_fmt)
+                .y_label_formatter(&ylabel_fmt)
                 .draw()
                 .map_err(draw_err)?;
             for (i, (name, s)) in series.iter().enumerate() {
