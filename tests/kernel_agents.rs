@@ -1,25 +1,12 @@
 //! The kernel on real agents: Soar's unit-test agents that need only the top state, the
 //! bundled counting agent, and the RETE against the brute-force matcher on the same run.
 
+mod common;
+
 use cognicell::kernel::{Agent, StopReason};
 use cognicell::lang::load::{LoadOptions, load_file};
 use cognicell::rete::{Matcher, Rete, naive::NaiveMatcher};
-use std::path::{Path, PathBuf};
-
-fn shared(rel: &str) -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/soar-agents")
-        .join(rel);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!(
-            "skipped: {} is absent (the Soar agents live in ../shared/soar-agents)",
-            p.display()
-        );
-        None
-    }
-}
+use std::path::Path;
 
 fn agent_for(path: &Path, matcher: Box<dyn Matcher>) -> Agent {
     let loaded = load_file(path, &LoadOptions::default());
@@ -50,7 +37,9 @@ fn soar_unit_top_state_agents_succeed_with_zero_decisions() {
         "soar-unit/BasicTests_testInitialState.soar",
         "soar-unit/BuiltinRHSTests_testString.soar",
     ] {
-        let Some(p) = shared(f) else { return };
+        let Some(p) = common::soar_agent(f) else {
+            return;
+        };
         for m in [
             Box::new(Rete::new()) as Box<dyn Matcher>,
             Box::new(NaiveMatcher::new()),
@@ -98,10 +87,10 @@ fn unnumbered(line: &str) -> String {
 
 #[test]
 fn towers_of_hanoi_first_decisions_follow_soars_trace_with_both_matchers() {
-    let Some(p) = shared("soar-unit/FunctionalTests_testTowersOfHanoi.soar") else {
+    let Some(p) = common::soar_agent("soar-unit/FunctionalTests_testTowersOfHanoi.soar") else {
         return;
     };
-    let Some(expected) = shared("traces/towers-of-hanoi.watch1.txt") else {
+    let Some(expected) = common::soar_agent("traces/towers-of-hanoi.watch1.txt") else {
         return;
     };
     let expected = std::fs::read_to_string(expected).expect("trace");

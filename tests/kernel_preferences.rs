@@ -102,25 +102,13 @@ fn one_acceptable_operator_is_selected() {
     assert_eq!(selected(&decide(&["a"], "", 1)), "a");
 }
 
+/// The substate's full WME set per impasse kind is `tests/kernel_impasses.rs`'s job; here
+/// only what the preferences decide.
 #[test]
 fn two_acceptables_without_other_preferences_tie() {
     let o = decide(&["a", "b"], "", 1);
     assert_eq!(impasse(&o), "tie");
-    for w in [
-        "^attribute operator",
-        "^choices multiple",
-        "^item-count 2",
-        "^quiescence t",
-        "^type state",
-        "^superstate S1",
-    ] {
-        assert!(has(&o, w), "{w} missing from {o:?}");
-    }
-    let items = match &o {
-        Outcome::Impasse(_, w) => w.iter().filter(|x| x.starts_with("^item ")).count(),
-        _ => 0,
-    };
-    assert_eq!(items, 2, "{o:?}");
+    assert!(has(&o, "^item-count 2"), "{o:?}");
 }
 
 #[test]

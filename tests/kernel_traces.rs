@@ -2,28 +2,14 @@
 //! (phases, firings, WME changes and preferences): any change to what the kernel decides,
 //! fires or prints shows up as a diff. The agents live in ../shared/soar-agents.
 
+mod common;
+
 use cognicell::kernel::Agent;
 use cognicell::lang::load::{LoadOptions, load_file};
-use std::path::{Path, PathBuf};
-
-fn shared(rel: &str) -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/soar-agents")
-        .join(rel);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!(
-            "skipped: {} is absent (the Soar agents live in ../shared/soar-agents)",
-            p.display()
-        );
-        None
-    }
-}
 
 /// The trace of `rel` at `watch`, run with seed 1 for at most `decisions`.
 fn trace(rel: &str, watch: u8, decisions: Option<u64>) -> Option<String> {
-    let path = shared(rel)?;
+    let path = common::soar_agent(rel)?;
     let loaded = load_file(&path, &LoadOptions::default());
     assert!(!loaded.has_errors(), "{:?}", loaded.diagnostics);
     let mut a = Agent::new(1);

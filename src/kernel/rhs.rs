@@ -284,47 +284,8 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
 
-    /// Every function `lang` accepts is implemented here: called with plausible arguments,
-    /// none answers "unknown function".
-    #[test]
-    fn implements_every_function_lang_knows() {
-        let mut syms = Symbols::new();
-        let mut rng = ChaCha8Rng::seed_from_u64(1);
-        let (mut out, mut halt, mut gensym) = (String::new(), None, 0);
-        for f in crate::lang::functions::KNOWN {
-            let n = f.max_args.unwrap_or(f.min_args.max(1)).max(f.min_args);
-            let args = vec![Symbol::Int(2); n];
-            let mut cx = FnCtx {
-                syms: &mut syms,
-                rng: &mut rng,
-                out: &mut out,
-                halt: &mut halt,
-                gensym: &mut gensym,
-                decisions: 1,
-            };
-            if let Err(e) = call(f.name, &args, &mut cx) {
-                assert!(!e.starts_with("unknown"), "{}: {e}", f.name);
-            }
-        }
-        assert_eq!(
-            call(
-                "no-such-fn",
-                &[],
-                &mut FnCtx {
-                    syms: &mut syms,
-                    rng: &mut rng,
-                    out: &mut out,
-                    halt: &mut halt,
-                    gensym: &mut gensym,
-                    decisions: 1,
-                }
-            ),
-            Err("unknown right-hand-side function (no-such-fn)".to_owned())
-        );
-    }
-
-    #[test]
-    fn rand_int_with_the_most_negative_bound_does_not_overflow() {
+    /// Run `f` with a fresh function context (seed 1).
+    fn with_cx<T>(f: impl FnOnce(&mut FnCtx<'_>) -> T) -> T {
         let mut syms = Symbols::new();
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let (mut out, mut halt, mut gensym) = (String::new(), None, 0);
@@ -336,7 +297,31 @@ mod tests {
             gensym: &mut gensym,
             decisions: 1,
         };
-        let r = call("rand-int", &[Symbol::Int(i64::MIN)], &mut cx).unwrap();
+        f(&mut cx)
+    }
+
+    /// Every function `lang` accepts is implemented here: called with plausible arguments,
+    /// none answers "unknown function".
+    #[test]
+    fn implements_every_function_lang_knows() {
+        with_cx(|cx| {
+            for f in crate::lang::functions::KNOWN {
+                let n = f.max_args.unwrap_or(f.min_args.max(1)).max(f.min_args);
+                let args = vec![Symbol::Int(2); n];
+                if let Err(e) = call(f.name, &args, cx) {
+                    assert!(!e.starts_with("unknown"), "{}: {e}", f.name);
+                }
+            }
+            assert_eq!(
+                call("no-such-fn", &[], cx),
+                Err("unknown right-hand-side function (no-such-fn)".to_owned())
+            );
+        });
+    }
+
+    #[test]
+    fn rand_int_with_the_most_negative_bound_does_not_overflow() {
+        let r = with_cx(|cx| call("rand-int", &[Symbol::Int(i64::MIN)], cx)).unwrap();
         assert!(matches!(r, Some(Symbol::Int(x)) if x <= 0));
     }
 }

@@ -413,12 +413,10 @@ mod tests {
         assert!(at(3) < at(1), "{order:?}");
     }
 
-    /// Regression (Towers of Hanoi, `desired-of-disk*satisfied`, 11 holds on one peg):
-    /// a hold must be reached from the state, where its disk test pins it, not looked up
-    /// through the peg (a reverse lookup on an identifier), or the joins enumerate
-    /// permutations of the holds on the peg.
-    #[test]
-    fn r_objects_pointing_at_one_identifier_are_pinned_first() {
+    /// Towers of Hanoi's success test cut to two holds: `(state <s> ^holds <h1> <h2>)
+    /// (<h1> ^disk <d1> ^on <p>) (<h2> ^disk <d2> ^on <p>) (<d1> ^name 1) (<d2> ^name 2)
+    /// (<p> ^name 3)`, with the `holds` and `disk` attribute symbols.
+    fn two_holds_on_one_peg() -> (Vec<Cond>, [Symbol; 2]) {
         let mut syms = Symbols::new();
         let (holds, disk, on, name) = (
             syms.str("holds"),
@@ -429,8 +427,6 @@ mod tests {
         let c = |s| vec![Test::Eq(Operand::Const(s))];
         let mut sid = v(0);
         sid.push(Test::Goal);
-        // (state <s> ^holds <h1> <h2>) (<h1> ^disk <d1> ^on <p>) (<h2> ^disk <d2> ^on <p>)
-        // (<d1> ^name 1) (<d2> ^name 2) (<p> ^name 3)
         let conds = vec![
             Cond::Pos(pat(sid.clone(), c(holds), v(1))),
             Cond::Pos(pat(sid, c(holds), v(2))),
@@ -442,6 +438,16 @@ mod tests {
             Cond::Pos(pat(v(4), c(name), c(Symbol::Int(2)))),
             Cond::Pos(pat(v(5), c(name), c(Symbol::Int(3)))),
         ];
+        (conds, [holds, disk])
+    }
+
+    /// Regression (Towers of Hanoi, `desired-of-disk*satisfied`, 11 holds on one peg):
+    /// a hold must be reached from the state, where its disk test pins it, not looked up
+    /// through the peg (a reverse lookup on an identifier), or the joins enumerate
+    /// permutations of the holds on the peg.
+    #[test]
+    fn r_objects_pointing_at_one_identifier_are_pinned_first() {
+        let (conds, _) = two_holds_on_one_peg();
         let order = plan(&conds, &[false; 6], &hints(&conds));
         let at = |i| order.iter().position(|&x| x == i).expect("placed");
         // <h2> is reached from the state, not looked up through the peg.
@@ -453,27 +459,7 @@ mod tests {
     /// hold is reached; otherwise the holds on the peg chain up unconstrained.
     #[test]
     fn r_declared_fan_out_still_pins_each_hold() {
-        let mut syms = Symbols::new();
-        let (holds, disk, on, name) = (
-            syms.str("holds"),
-            syms.str("disk"),
-            syms.str("on"),
-            syms.str("name"),
-        );
-        let c = |s| vec![Test::Eq(Operand::Const(s))];
-        let mut sid = v(0);
-        sid.push(Test::Goal);
-        let conds = vec![
-            Cond::Pos(pat(sid.clone(), c(holds), v(1))),
-            Cond::Pos(pat(sid, c(holds), v(2))),
-            Cond::Pos(pat(v(1), c(disk), v(3))),
-            Cond::Pos(pat(v(1), c(on), v(5))),
-            Cond::Pos(pat(v(2), c(disk), v(4))),
-            Cond::Pos(pat(v(2), c(on), v(5))),
-            Cond::Pos(pat(v(3), c(name), c(Symbol::Int(1)))),
-            Cond::Pos(pat(v(4), c(name), c(Symbol::Int(2)))),
-            Cond::Pos(pat(v(5), c(name), c(Symbol::Int(3)))),
-        ];
+        let (conds, [holds, disk]) = two_holds_on_one_peg();
         let mut h = hints(&conds);
         h.multi.insert(disk, 7);
         h.multi.insert(holds, 8);
