@@ -1,24 +1,32 @@
 //! Ownership: the goal-stack level of every identifier and the garbage collection of
-//! identifiers nothing links to any more, as Soar 9.6 does it (`decide.cpp`, "Ownership
-//! Calculations").
+//! identifiers nothing links to any more, with Soar 9.6's results (`decide.cpp`,
+//! "Ownership Calculations").
 //!
 //! A link is a WME or a preference in preference memory whose value (or referent) is an
-//! identifier. Each identifier counts the links to it; goals have one special link while
-//! they exist. A link from a higher level promotes the identifier and what it links to at
-//! once. A removed link puts the identifier on a list of unknown level; at the end of the
-//! phase, identifiers with no link left are collected, and the others are marked and found
-//! again by walking the goals top down: those found take the level of the goal that reaches
-//! them first, the rest are collected. Collecting an identifier removes its WMEs and its
-//! preferences; WMEs the environment added (the input link) are left to the environment,
-//! which owns them.
+//! identifier. Each identifier counts the links to it and remembers where they come from;
+//! goals have one special link while they exist. A link from a higher level promotes the
+//! identifier and what it links to at once. A removed link puts the identifier on a list of
+//! unknown level; at the end of the phase, identifiers with no link left are collected, and
+//! what the others reach at or below their level is marked. Soar then walks every goal's
+//! structure top down to find the marked identifiers again, which costs the size of
+//! working memory per demotion (Manners: thousands of WMEs, every decision). Here the levels
+//! come from the other side: a marked identifier takes the highest level among the
+//! unmarked identifiers that link to it, passed on through links between marked ones
+//! (a shortest-path pass over small integer levels), which gives the level Soar's walk
+//! gives, in time proportional to the marked part. Marked identifiers no level reaches are
+//! collected. Collecting an identifier removes its WMEs and its preferences; WMEs the
+//! environment added (the input link) are left to the environment, which owns them.
 
 use super::agent::Agent;
 use crate::wm::{Symbol, WmeId};
 
 /// Per-identifier ownership state.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub(super) struct Own {
     pub(super) links: u32,
+    /// The identifiers the links come from (identifier numbers, one entry per link; a
+    /// goal's special link has none).
+    pub(super) from: Vec<u32>,
     /// Some link may come from a lower (deeper) level than the identifier's.
     pub(super) from_below: bool,
     /// On the list of identifiers whose level is unknown.
@@ -44,8 +52,12 @@ impl Agent {
         if from.is_some() && (self.syms.is_goal(to) || self.syms.is_impasse(to)) {
             return;
         }
-        self.own(to).expect("id").links += 1;
+        let o = self.own(to).expect("id");
+        o.links += 1;
         let Some(from) = from else { return };
+        if let Symbol::Id(f) = from {
+            o.from.push(f);
+        }
         let (lf, lt) = (self.level_of(from), self.level_of(to));
         if lf == lt || lf == 0 {
             return;
@@ -72,6 +84,11 @@ impl Agent {
         let links = o.links;
         if was == 0 {
             return;
+        }
+        if let Some(Symbol::Id(f)) = from
+            && let Some(i) = o.from.iter().rposition(|x| *x == f)
+        {
+            o.from.swap_remove(i);
         }
         if collecting {
             if links == 0 {
@@ -120,6 +137,42 @@ impl Agent {
                 }
             }
         }
+    }
+
+    /// Whether a chain of links that exist now leads from a goal on the stack at `id`'s
+    /// level (or above) to `id`: then `id` keeps its level and needs no marking (what it
+    /// reaches keeps its own). A short backward search from the links' sources; most
+    /// demotions (an operator losing its proposal while still selected) end at once.
+    fn anchored(&self, id: Symbol) -> bool {
+        const LIMIT: usize = 32;
+        let level = self.level_of(id);
+        let mut seen: Vec<u32> = Vec::new();
+        let mut stack = vec![id];
+        while let Some(s) = stack.pop() {
+            let Symbol::Id(i) = s else { continue };
+            for &f in &self.own[i as usize].from {
+                let src = Symbol::Id(f);
+                if self.syms.is_goal(src) {
+                    let l = self.level_of(src);
+                    if l != 0
+                        && l <= level
+                        && self.goals.get(l as usize - 1).is_some_and(|g| g.id == src)
+                    {
+                        return true;
+                    }
+                    continue;
+                }
+                if seen.contains(&f) {
+                    continue;
+                }
+                if seen.len() >= LIMIT {
+                    return false;
+                }
+                seen.push(f);
+                stack.push(src);
+            }
+        }
+        false
     }
 
     /// Promote `id` and everything it links to (deeper than `level`) to `level`.
@@ -201,87 +254,93 @@ impl Agent {
         // (2) Collect them, and what they alone held.
         self.collecting = true;
         while let Some(s) = self.disconnected.pop() {
-            if let Some(o) = self.own(s)
-                && o.unknown
-            {
-                o.unknown = false;
-                self.unknown_level.retain(|x| *x != s);
-            }
+            // Off the unknown list too (step 3 skips entries no longer flagged).
+            self.own(s).expect("id").unknown = false;
             self.collect_id(s);
         }
         self.collecting = false;
-        if self.unknown_level.is_empty() {
+        // (3) Mark what the remaining ones reach at or below their level (goals keep
+        // theirs: they are the anchors).
+        let mut roots = std::mem::take(&mut self.unknown_level);
+        roots.retain(|r| matches!(r, Symbol::Id(i) if self.own[*i as usize].unknown));
+        if roots.is_empty() {
             return;
         }
-        // (3) Mark what the remaining ones reach at or below their level.
-        let mut fall_from = u32::MAX;
-        let mut fall_to = 0u32;
-        let mut marked = crate::rete::store::FxSet::default();
-        let roots = self.unknown_level.clone();
+        for &r in &roots {
+            self.own(r).expect("id").unknown = false;
+        }
+        let mut marked: Vec<Symbol> = Vec::new();
         let mut links = Vec::new();
         for root in roots {
+            if self.anchored(root) {
+                continue;
+            }
             let start = self.level_of(root);
             let mut stack = vec![root];
             while let Some(s) = stack.pop() {
-                if marked.contains(&s) || self.level_of(s) < start {
+                if self.syms.is_goal(s) || self.syms.is_impasse(s) || self.level_of(s) < start {
                     continue;
                 }
-                marked.insert(s);
-                let l = self.level_of(s);
-                fall_from = fall_from.min(l);
-                fall_to = fall_to.max(l);
                 let o = self.own(s).expect("id");
-                if o.from_below {
-                    fall_to = u32::MAX;
+                if o.unknown {
+                    continue;
                 }
-                if !o.unknown {
-                    o.unknown = true;
-                    self.unknown_level.push(s);
-                }
+                o.unknown = true;
+                marked.push(s);
                 links.clear();
                 self.links_of(s, &mut links);
                 stack.extend(links.iter().copied());
             }
         }
-        // (4) Walk the goals top down: what a goal reaches takes its level.
-        for g in 0..self.goals.len() {
-            let (gid, gl) = (self.goals[g].id, self.goals[g].level);
-            if gl > fall_to {
-                break;
+        // (4) Levels from the unmarked side: each marked identifier starts at the highest
+        // level among its unmarked referrers, then levels flow along links between marked
+        // identifiers, highest level first (Dijkstra over levels).
+        let mut best: crate::rete::store::FxMap<Symbol, u32> = Default::default();
+        let mut heap = std::collections::BinaryHeap::new();
+        for &m in &marked {
+            let Symbol::Id(i) = m else { continue };
+            let mut b = u32::MAX;
+            for &f in &self.own[i as usize].from {
+                let src = Symbol::Id(f);
+                let known = self.own.get(f as usize).is_none_or(|o| !o.unknown);
+                let l = self.level_of(src);
+                if known && l != 0 {
+                    b = b.min(l);
+                }
             }
-            if gl < fall_from {
-                continue;
-            }
-            let mut walked = crate::rete::store::FxSet::default();
-            let mut stack = vec![gid];
-            while let Some(s) = stack.pop() {
-                if !walked.insert(s) {
-                    continue;
-                }
-                let o = *self.own(s).expect("id");
-                if !o.unknown && self.level_of(s) < gl {
-                    continue;
-                }
-                if o.unknown {
-                    self.own(s).expect("id").unknown = false;
-                    if let Symbol::Id(i) = s {
-                        self.id_level[i as usize] = gl;
-                    }
-                }
-                links.clear();
-                self.links_of(s, &mut links);
-                stack.extend(links.iter().copied().filter(|x| !walked.contains(x)));
+            best.insert(m, b);
+            if b != u32::MAX {
+                heap.push(std::cmp::Reverse((b, i)));
             }
         }
-        // (5) Whatever was not found is disconnected.
-        let rest = std::mem::take(&mut self.unknown_level);
+        while let Some(std::cmp::Reverse((l, i))) = heap.pop() {
+            let m = Symbol::Id(i);
+            if best.get(&m).is_some_and(|b| *b < l) {
+                continue;
+            }
+            links.clear();
+            self.links_of(m, &mut links);
+            for &c in &links {
+                if let Some(b) = best.get_mut(&c)
+                    && l < *b
+                {
+                    *b = l;
+                    if let Symbol::Id(ci) = c {
+                        heap.push(std::cmp::Reverse((l, ci)));
+                    }
+                }
+            }
+        }
+        // (5) Whatever no level reaches is disconnected.
         self.collecting = true;
         let mut gone = Vec::new();
-        for s in rest {
-            let o = self.own(s).expect("id");
-            if o.unknown {
-                o.unknown = false;
-                gone.push(s);
+        for m in marked {
+            let b = best[&m];
+            self.own(m).expect("id").unknown = false;
+            if b == u32::MAX {
+                gone.push(m);
+            } else if let Symbol::Id(i) = m {
+                self.id_level[i as usize] = b;
             }
         }
         for s in gone {
@@ -289,5 +348,70 @@ impl Agent {
         }
         self.disconnected.clear();
         self.collecting = false;
+    }
+}
+
+impl Agent {
+    /// Check the ownership state against a brute-force recomputation: walk every goal's
+    /// structure top down (the first goal to reach an identifier gives its level) and
+    /// compare with the levels kept incrementally; every identifier that still has WMEs
+    /// or preferences must be reached. Returns the differences (empty when all agree).
+    /// Slow (the size of working memory); for tests.
+    pub fn audit_ownership(&self) -> Vec<String> {
+        let mut level: crate::rete::store::FxMap<Symbol, u32> = Default::default();
+        let mut links = Vec::new();
+        for g in &self.goals {
+            let mut stack = vec![g.id];
+            while let Some(s) = stack.pop() {
+                if level.contains_key(&s) {
+                    continue;
+                }
+                if self.syms.is_goal(s) && s != g.id {
+                    continue;
+                }
+                level.insert(s, g.level);
+                links.clear();
+                self.links_of(s, &mut links);
+                stack.extend(links.iter().copied());
+            }
+        }
+        let mut problems = Vec::new();
+        let mut live: Vec<Symbol> = self
+            .wmes_of
+            .keys()
+            .chain(self.slots_of.keys())
+            .copied()
+            .collect();
+        live.sort_by_key(|s| match s {
+            Symbol::Id(i) => *i,
+            _ => 0,
+        });
+        live.dedup();
+        for s in live {
+            match level.get(&s) {
+                None => problems.push(format!(
+                    "{} holds WMEs or preferences but no goal reaches it",
+                    self.syms.display(s)
+                )),
+                Some(&l) if l != self.level_of(s) => problems.push(format!(
+                    "{} is at level {} but the walk finds it at {l}",
+                    self.syms.display(s),
+                    self.level_of(s)
+                )),
+                Some(_) => {}
+            }
+        }
+        for (&s, &l) in &level {
+            if let Symbol::Id(i) = s {
+                let links = self.own.get(i as usize).map_or(0, |o| o.links);
+                if links == 0 && !self.syms.is_goal(s) {
+                    problems.push(format!(
+                        "{} (level {l}) is reached but counts no link",
+                        self.syms.display(s)
+                    ));
+                }
+            }
+        }
+        problems
     }
 }
