@@ -151,3 +151,22 @@ fn a_result_taken_back_falls_to_the_substate_level() {
     assert_eq!(levels.first(), Some(&(1, Some(1))), "{levels:?}");
     assert_eq!(levels.last(), Some(&(2, Some(2))), "{levels:?}");
 }
+
+/// wait.soar proposes a new operator every decision: collected operators give their
+/// identifier-table entries back, so the table stays as small as working memory while
+/// the names keep counting up (Soar's O100000 is ours too).
+#[test]
+fn identifier_table_stays_flat_over_a_long_run() {
+    let Some(a) = soar("soar-perf/wait.soar", &[]) else {
+        return;
+    };
+    let mut a = a;
+    a.run(Some(1000));
+    let after_1k = a.syms.id_count();
+    a.run(Some(99_000));
+    assert_eq!(a.stats.decisions, 100_000);
+    assert_eq!(a.syms.id_count(), after_1k, "table grew after warm-up");
+    assert!(after_1k < 100, "{after_1k} entries for a 16-WME agent");
+    let op = a.selected_operator(1).expect("an operator is selected");
+    assert_eq!(a.syms.display(op).to_string(), "O100000");
+}

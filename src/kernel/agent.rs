@@ -9,6 +9,8 @@
 //! numbering (`O3`, `O5`, ...) agree with Soar's traces.
 
 use super::exploration::Exploration;
+pub(super) use super::pending::Pending;
+use super::pending::PendingQueue;
 use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, non_context_values};
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
@@ -141,15 +143,6 @@ pub(super) struct Inst {
 type MadePref = (Symbol, Symbol, Symbol, Option<Symbol>);
 
 #[derive(Clone, Debug)]
-pub(super) struct Pending {
-    pub(super) rule: RuleId,
-    pub(super) token: Box<[WmeId]>,
-    pub(super) key: Box<[u64]>,
-    pub(super) level: u32,
-    pub(super) o: bool,
-}
-
-#[derive(Clone, Debug)]
 pub(super) struct Goal {
     pub(super) id: Symbol,
     pub(super) level: u32,
@@ -201,7 +194,7 @@ pub struct Agent {
     pub(super) insts: FxMap<u64, Inst>,
     pub(super) inst_by_token: FxMap<(RuleId, Box<[u64]>), u64>,
     pub(super) next_inst: u64,
-    pub(super) pending: Vec<Pending>,
+    pub(super) pending: PendingQueue,
     pub(super) retractions: Vec<(u64, u32)>,
     pub(super) prefs: Vec<Option<Pref>>,
     pub(super) free_prefs: Vec<u32>,
@@ -218,9 +211,6 @@ pub struct Agent {
     /// Per WME (by arena index): in the add buffer (1), the remove buffer (2) or neither
     /// (0), so that buffering stays constant-time when a phase changes thousands of WMEs.
     pub(super) buffered: Vec<u8>,
-    /// How many pending matches have each (rule, timetags) hash: a retraction looks for
-    /// its match among the pending ones only when the hash says it may be there.
-    pub(super) pending_hashes: FxMap<u64, u32>,
     pub(super) highest_changed: Option<u32>,
     /// Settings.
     pub settings: Settings,
@@ -261,6 +251,8 @@ pub struct Agent {
     pub(super) unknown_level: Vec<Symbol>,
     pub(super) disconnected: Vec<Symbol>,
     pub(super) collecting: bool,
+    /// Collected identifiers whose table entries are free once the WME buffers are flushed.
+    pub(super) release_queue: Vec<Symbol>,
     /// Whole decision cycles completed (through the output phase).
     pub(super) cycles: u64,
     /// Warnings produced while running (bad RHS calls, max elaborations).
@@ -287,7 +279,7 @@ impl Agent {
             insts: FxMap::default(),
             inst_by_token: FxMap::default(),
             next_inst: 1,
-            pending: Vec::new(),
+            pending: PendingQueue::default(),
             retractions: Vec::new(),
             prefs: Vec::new(),
             free_prefs: Vec::new(),
@@ -299,7 +291,6 @@ impl Agent {
             add_buffer: Vec::new(),
             remove_buffer: Vec::new(),
             buffered: Vec::new(),
-            pending_hashes: FxMap::default(),
             highest_changed: None,
             settings: Settings::default(),
             stats: Stats::default(),
@@ -326,6 +317,7 @@ impl Agent {
             unknown_level: Vec::new(),
             disconnected: Vec::new(),
             collecting: false,
+            release_queue: Vec::new(),
             cycles: 0,
             warnings: Vec::new(),
         };
@@ -418,10 +410,21 @@ impl Agent {
     pub(super) fn new_id(&mut self, letter: char, level: u32) -> Symbol {
         let s = self.syms.new_id(letter);
         if let Symbol::Id(i) = s {
-            if self.id_level.len() <= i as usize {
-                self.id_level.resize(i as usize + 1, 0);
+            let i = i as usize;
+            if self.id_level.len() <= i {
+                self.id_level.resize(i + 1, 0);
             }
-            self.id_level[i as usize] = level;
+            self.id_level[i] = level;
+            // A reused table entry starts afresh (its `from` list keeps its storage).
+            if let Some(o) = self.own.get_mut(i) {
+                o.links = 0;
+                o.from.clear();
+                o.from_below = false;
+                o.unknown = false;
+                o.held = 0;
+                o.collected = false;
+                o.pinned = false;
+            }
         }
         s
     }
@@ -532,6 +535,12 @@ impl Agent {
             }
             if ws.is_empty() {
                 self.wmes_of.remove(&id);
+                // The environment's last WME on a collected identifier: its entry can go.
+                if let Symbol::Id(i) = id
+                    && self.own.get(i as usize).is_some_and(|o| o.collected)
+                {
+                    self.release_if_unheld(id);
+                }
             }
         }
         self.link_removed(Some(id), value);
@@ -600,6 +609,9 @@ impl Agent {
             }
         }
         self.stats.max_wm_size = self.stats.max_wm_size.max(self.wm.len());
+        if !self.release_queue.is_empty() {
+            self.release_queued_ids();
+        }
     }
 
     /// A WME was added to a non-context slot on the strength of preference `cand`: if it
@@ -756,7 +768,15 @@ impl Agent {
 
     /// A new identifier for input structures (level 1).
     pub fn new_input_id(&mut self, letter: char) -> Symbol {
-        self.new_id(letter, 1)
+        let s = self.new_id(letter, 1);
+        if let Symbol::Id(i) = s {
+            let i = i as usize;
+            if self.own.len() <= i {
+                self.own.resize(i + 1, Default::default());
+            }
+            self.own[i].pinned = true;
+        }
+        s
     }
 
     // ----- match set changes -----
@@ -781,10 +801,6 @@ impl Agent {
                     let level = self.match_level(&token.wmes);
                     let o = self.classify(prod, rule, &token);
                     let key = self.timetags(&token.wmes);
-                    *self
-                        .pending_hashes
-                        .entry(match_hash(rule, &key))
-                        .or_default() += 1;
                     self.pending.push(Pending {
                         rule,
                         token: token.wmes,
@@ -795,16 +811,8 @@ impl Agent {
                 }
                 MatchChange::Retract { rule, token } => {
                     let key = self.timetags(&token.wmes);
-                    let maybe_pending = self.pending_hashes.contains_key(&match_hash(rule, &key));
-                    if let Some(pos) = maybe_pending
-                        .then(|| {
-                            self.pending
-                                .iter()
-                                .rposition(|p| p.rule == rule && p.key == key)
-                        })
-                        .flatten()
-                    {
-                        self.take_pending(pos);
+                    if let Some(pos) = self.pending.find(rule, &key) {
+                        self.pending.take(pos);
                     } else if let Some(&k) = self.inst_by_token.get(&(rule, key)) {
                         let level = self.retraction_level(k);
                         self.retractions.push((k, level));
@@ -813,19 +821,6 @@ impl Agent {
             }
         }
         self.changes = changes;
-    }
-
-    /// Remove and return the pending match at `i`.
-    pub(super) fn take_pending(&mut self, i: usize) -> Pending {
-        let p = self.pending.remove(i);
-        let h = match_hash(p.rule, &p.key);
-        if let Some(n) = self.pending_hashes.get_mut(&h) {
-            *n -= 1;
-            if *n == 0 {
-                self.pending_hashes.remove(&h);
-            }
-        }
-        p
     }
 
     /// The goal level an instantiation's retraction belongs to: its state's, or 0 (Soar's
@@ -1293,7 +1288,10 @@ impl Agent {
     pub(super) fn remove_pref_from_tm(&mut self, pid: PrefId) {
         let p = self.pref(pid).clone();
         if let Some(&s) = self.slot_index.get(&(p.id, p.attr)) {
-            self.slots[s].lists[p.ty.index()].retain(|q| *q != pid);
+            let list = &mut self.slots[s].lists[p.ty.index()];
+            if let Some(i) = list.iter().position(|q| *q == pid) {
+                list.remove(i);
+            }
             self.mark_changed(s);
         }
         self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = false;
@@ -1384,22 +1382,38 @@ impl Agent {
                 .iter()
                 .map(|p| (self.pref(*p).value, *p))
                 .collect();
-            let wanted_set: FxSet<Symbol> = wanted.iter().map(|(v, _)| *v).collect();
+            // Most slots hold one value: scans, not sets, below a handful.
+            const SCAN: usize = 8;
+            let wanted_set: Option<FxSet<Symbol>> =
+                (wanted.len() > SCAN).then(|| wanted.iter().map(|(v, _)| *v).collect());
+            let is_wanted = |v: Symbol| match &wanted_set {
+                Some(set) => set.contains(&v),
+                None => wanted.iter().any(|(x, _)| *x == v),
+            };
             let existing = std::mem::take(&mut self.slots[s].wmes);
             let mut kept = Vec::with_capacity(existing.len().max(wanted.len()));
+            let mut gone = Vec::new();
             for (v, w) in existing {
-                if wanted_set.contains(&v) {
+                if is_wanted(v) {
                     kept.push((v, w));
                 } else {
-                    self.gds_check_removal(w);
-                    self.wm_remove(w);
+                    gone.push(w);
                 }
             }
-            let have: FxSet<Symbol> = kept.iter().map(|(v, _)| *v).collect();
+            for w in gone {
+                self.gds_check_removal(w);
+                self.wm_remove(w);
+            }
+            let have: Option<FxSet<Symbol>> =
+                (kept.len() > SCAN).then(|| kept.iter().map(|(v, _)| *v).collect());
             let (id, attr) = (self.slots[s].id, self.slots[s].attr);
             let mut added: Vec<(Symbol, WmeId)> = Vec::new();
             for (v, cand) in wanted {
-                if !have.contains(&v) {
+                let had = match &have {
+                    Some(set) => set.contains(&v),
+                    None => kept.iter().any(|(x, _)| *x == v),
+                };
+                if !had {
                     let w = self.wm_add(id, attr, v, false);
                     added.push((v, w));
                     // An o-supported WME made in a substate: its goal dependency set.
@@ -1489,10 +1503,4 @@ impl Agent {
         self.ownership();
         self.flush_wm();
     }
-}
-
-/// A hash of a match: its rule and its WMEs' timetags.
-fn match_hash(rule: RuleId, key: &[u64]) -> u64 {
-    use std::hash::{BuildHasher, BuildHasherDefault};
-    BuildHasherDefault::<crate::rete::store::FxHasher>::default().hash_one((rule, key))
 }

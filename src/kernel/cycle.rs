@@ -230,10 +230,7 @@ impl Agent {
                 if cands.is_empty() {
                     kind = ImpasseKind::NoChange;
                 } else if sem.indifferent && cands.len() > 1 {
-                    let values: Vec<f64> = cands
-                        .iter()
-                        .map(|c| self.numeric_value(s, self.pref(*c).value))
-                        .collect();
+                    let values = self.numeric_values(s, &cands);
                     let pick = choose(&self.settings.exploration, &values, &mut self.rng);
                     cands = vec![cands[pick]];
                 }
@@ -326,6 +323,30 @@ impl Agent {
             self.tracer.emit(&e);
         }
         true
+    }
+
+    /// The numeric values of candidates `cands` in slot `s`, in one pass over the slot's
+    /// numeric-indifferent preferences (summed or averaged as the settings say).
+    fn numeric_values(&self, s: usize, cands: &[PrefId]) -> Vec<f64> {
+        let mut acc: crate::rete::store::FxMap<Symbol, (f64, u32)> = Default::default();
+        for p in self.slots[s].of(PrefType::NumericIndifferent) {
+            let p = self.pref(*p);
+            if let Some(x) = p.referent.and_then(|r| r.as_f64()) {
+                let e = acc.entry(p.value).or_insert((0.0, 0));
+                e.0 += x;
+                e.1 += 1;
+            }
+        }
+        cands
+            .iter()
+            .map(|c| match acc.get(&self.pref(*c).value) {
+                None => 0.0,
+                Some(&(sum, n)) => match self.settings.exploration.mode {
+                    NumericMode::Sum => sum,
+                    NumericMode::Avg => sum / f64::from(n),
+                },
+            })
+            .collect()
     }
 
     fn numeric_value(&self, s: usize, v: Symbol) -> f64 {
@@ -437,12 +458,11 @@ impl Agent {
     // ----- elaboration -----
 
     fn i_activity(&self, level: u32) -> bool {
-        self.pending.iter().any(|p| !p.o && p.level == level)
-            || self.retractions.iter().any(|r| r.1 == level)
+        self.pending.waiting(level, false) || self.retractions.iter().any(|r| r.1 == level)
     }
 
     fn activity(&self, level: u32, apply: bool) -> bool {
-        self.i_activity(level) || (apply && self.pending.iter().any(|p| p.o && p.level == level))
+        self.i_activity(level) || (apply && self.pending.waiting(level, true))
     }
 
     fn highest_active(&self, from: usize, apply: bool) -> Option<usize> {
@@ -460,16 +480,22 @@ impl Agent {
             let level = self.goals[g].level;
             let mut fired = Vec::new();
             let mut any = false;
-            let mut i = self.pending.len();
+            let mut i = if self.pending.waiting(level, pe) {
+                self.pending.end()
+            } else {
+                0
+            };
             while i > 0 {
                 i -= 1;
-                let p = &self.pending[i];
+                let Some(p) = self.pending.get(i) else {
+                    continue;
+                };
                 if p.level != level || p.o != pe {
                     continue;
                 }
                 any = true;
                 if g == highest || self.may_fire_below(p, change_level) {
-                    let p: Pending = self.take_pending(i);
+                    let p: Pending = self.pending.take(i);
                     fired.push(self.fire(p));
                     fired.append(&mut self.new_justifications);
                 }

@@ -15,6 +15,7 @@ mod cycle;
 pub mod exploration;
 pub mod load;
 mod ownership;
+mod pending;
 pub mod prefs;
 pub mod production;
 mod results;

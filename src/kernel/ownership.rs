@@ -31,6 +31,13 @@ pub(super) struct Own {
     pub(super) from_below: bool,
     /// On the list of identifiers whose level is unknown.
     pub(super) unknown: bool,
+    /// Records of substate instantiations that name it (see `results.rs`): while any do,
+    /// its table entry is not reused.
+    pub(super) held: u32,
+    /// Collected, its table entry waiting for the records that name it to go.
+    pub(super) collected: bool,
+    /// Made by the environment (`new_input_id`), which may hold it: never reused.
+    pub(super) pinned: bool,
 }
 
 impl Agent {
@@ -233,6 +240,59 @@ impl Agent {
             self.slots[s] = super::prefs::Slot::new(sid, attr, false);
             self.free_slots.push(s);
         }
+        if let Some(o) = self.own(id) {
+            o.collected = true;
+        }
+        self.release_if_unheld(id);
+    }
+
+    /// Give a collected identifier's table entry back once nothing names it: no link, no
+    /// record, no WME (the environment's may outlive the collection), not the
+    /// environment's own, not a goal (instantiations remember their goal). The entry is
+    /// queued and reused only after the buffered WME changes reached the matcher.
+    pub(super) fn release_if_unheld(&mut self, id: Symbol) {
+        if self.syms.is_goal(id) || self.syms.is_impasse(id) {
+            return;
+        }
+        if self.wmes_of.contains_key(&id) || self.slots_of.contains_key(&id) {
+            return;
+        }
+        let Some(o) = self.own(id) else { return };
+        if !o.collected || o.pinned || o.links != 0 || o.held != 0 || o.unknown {
+            return;
+        }
+        o.collected = false;
+        o.from.clear();
+        self.release_queue.push(id);
+    }
+
+    /// Release the queued identifier entries (called when no WME change is buffered).
+    pub(super) fn release_queued_ids(&mut self) {
+        for id in std::mem::take(&mut self.release_queue) {
+            let Symbol::Id(i) = id else { continue };
+            let o = &mut self.own[i as usize];
+            if o.links == 0 && o.held == 0 && !self.wmes_of.contains_key(&id) {
+                self.syms.release_id(id);
+            } else {
+                o.collected = true;
+            }
+        }
+    }
+
+    /// Records name identifiers: count them, so that a collected identifier's entry is
+    /// reused only after the last record naming it is gone.
+    pub(super) fn hold_ids(&mut self, ids: &[Symbol], hold: bool) {
+        for &s in ids {
+            let Some(o) = self.own(s) else { continue };
+            if hold {
+                o.held += 1;
+            } else {
+                o.held = o.held.saturating_sub(1);
+                if o.held == 0 && o.collected {
+                    self.release_if_unheld(s);
+                }
+            }
+        }
     }
 
     /// Soar's `do_buffered_link_changes`: settle the levels of identifiers whose links
@@ -343,8 +403,13 @@ impl Agent {
                 self.id_level[i as usize] = b;
             }
         }
-        for s in gone {
+        for &s in &gone {
             self.collect_id(s);
+        }
+        // A garbage cycle's members still linked to each other while the first of them
+        // was collected: their entries can go now.
+        for s in gone {
+            self.release_if_unheld(s);
         }
         self.disconnected.clear();
         self.collecting = false;

@@ -153,7 +153,73 @@ pub struct Semantics {
     pub stage: &'static str,
 }
 
-/// Soar's preference semantics for a context slot (`run_preference_semantics`).
+/// The values of one preference list, for membership tests: a scan for short lists, a
+/// hash set for long ones (Manners proposes hundreds of operators in one slot, and the
+/// semantics must stay linear in them).
+enum Values<'a> {
+    Scan([&'a [PrefId]; 2], &'a [Option<Pref>]),
+    Set(crate::rete::store::FxSet<Symbol>),
+}
+
+impl<'a> Values<'a> {
+    const SCAN: usize = 8;
+
+    /// The values of one list, or of two.
+    fn of(a: &'a [PrefId], b: &'a [PrefId], prefs: &'a [Option<Pref>]) -> Values<'a> {
+        if a.len() + b.len() <= Self::SCAN {
+            return Values::Scan([a, b], prefs);
+        }
+        Values::Set(
+            a.iter()
+                .chain(b)
+                .map(|x| prefs[x.0 as usize].as_ref().expect("live preference").value)
+                .collect(),
+        )
+    }
+
+    fn contains(&self, v: Symbol) -> bool {
+        match self {
+            Values::Scan(lists, prefs) => lists
+                .iter()
+                .flat_map(|l| l.iter())
+                .any(|x| prefs[x.0 as usize].as_ref().expect("live preference").value == v),
+            Values::Set(s) => s.contains(&v),
+        }
+    }
+}
+
+/// The preferences of `list` whose values come first, in reverse order of first
+/// appearance (Soar builds its candidate lists by pushing on the front), leaving out
+/// values `skip` says to.
+fn first_of_each(
+    list: &[PrefId],
+    prefs: &[Option<Pref>],
+    skip: impl Fn(Symbol) -> bool,
+) -> Vec<PrefId> {
+    let p = |id: &PrefId| prefs[id.0 as usize].as_ref().expect("live preference");
+    let mut out: Vec<PrefId> = Vec::with_capacity(list.len());
+    if list.len() <= Values::SCAN {
+        for a in list {
+            let v = p(a).value;
+            if !skip(v) && !out.iter().any(|c| p(c).value == v) {
+                out.push(*a);
+            }
+        }
+    } else {
+        let mut seen = crate::rete::store::FxSet::default();
+        for a in list {
+            let v = p(a).value;
+            if !skip(v) && seen.insert(v) {
+                out.push(*a);
+            }
+        }
+    }
+    out.reverse();
+    out
+}
+
+/// Soar's preference semantics for a context slot (`run_preference_semantics`), linear in
+/// the slot's preferences (but for binary indifference, which pairs candidates).
 pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
     let p = |id: &PrefId| prefs[id.0 as usize].as_ref().expect("live preference");
     let done = |c: Vec<PrefId>, stage| Semantics {
@@ -169,12 +235,7 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
     // Requires.
     let requires = slot.of(PrefType::Require);
     if !requires.is_empty() {
-        let mut cands: Vec<PrefId> = Vec::new();
-        for r in requires {
-            if !cands.iter().any(|c| p(c).value == p(r).value) {
-                cands.insert(0, *r);
-            }
-        }
+        let cands = first_of_each(requires, prefs, |_| false);
         if cands.len() > 1 {
             return Semantics {
                 impasse: ImpasseKind::ConstraintFailure,
@@ -191,19 +252,14 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
         return done(cands, "require");
     }
     // Acceptables minus prohibits and rejects.
-    let excluded = |v: Symbol| {
-        slot.of(PrefType::Prohibit)
-            .iter()
-            .chain(slot.of(PrefType::Reject))
-            .any(|x| p(x).value == v)
-    };
-    let mut cands: Vec<PrefId> = Vec::new();
-    for a in slot.of(PrefType::Acceptable) {
-        let v = p(a).value;
-        if !excluded(v) && !cands.iter().any(|c| p(c).value == v) {
-            cands.insert(0, *a);
-        }
-    }
+    let excluded = Values::of(
+        slot.of(PrefType::Prohibit),
+        slot.of(PrefType::Reject),
+        prefs,
+    );
+    let mut cands = first_of_each(slot.of(PrefType::Acceptable), prefs, |v| {
+        excluded.contains(v)
+    });
     if cands.len() <= 1 {
         return done(cands, "unique");
     }
@@ -211,19 +267,18 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
     let better = slot.of(PrefType::Better);
     let worse = slot.of(PrefType::Worse);
     if !better.is_empty() || !worse.is_empty() {
-        let values: Vec<Symbol> = cands.iter().map(|c| p(c).value).collect();
-        let is_cand = |v: Symbol| values.contains(&v);
-        let mut conflicted: Vec<Symbol> = Vec::new();
+        let values: crate::rete::store::FxSet<Symbol> = cands.iter().map(|c| p(c).value).collect();
+        let mut conflicted: crate::rete::store::FxSet<Symbol> = Default::default();
         for b in better {
             let (j, k) = (p(b).value, p(b).referent.expect("binary"));
-            if j != k && is_cand(j) && is_cand(k) && !conflicted.contains(&k) {
-                conflicted.push(k);
+            if j != k && values.contains(&j) && values.contains(&k) {
+                conflicted.insert(k);
             }
         }
         for w in worse {
             let (j, k) = (p(w).value, p(w).referent.expect("binary"));
-            if j != k && is_cand(j) && is_cand(k) && !conflicted.contains(&j) {
-                conflicted.push(j);
+            if j != k && values.contains(&j) && values.contains(&k) {
+                conflicted.insert(j);
             }
         }
         if values.iter().all(|v| conflicted.contains(v)) {
@@ -240,10 +295,11 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
     // Best.
     let best = slot.of(PrefType::Best);
     if !best.is_empty() {
+        let best = Values::of(best, &[], prefs);
         let bests: Vec<PrefId> = cands
             .iter()
             .copied()
-            .filter(|c| best.iter().any(|b| p(b).value == p(c).value))
+            .filter(|c| best.contains(p(c).value))
             .collect();
         if !bests.is_empty() {
             cands = bests;
@@ -255,10 +311,11 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
     // Worst.
     let worst = slot.of(PrefType::Worst);
     if !worst.is_empty() {
+        let worst = Values::of(worst, &[], prefs);
         let rest: Vec<PrefId> = cands
             .iter()
             .copied()
-            .filter(|c| !worst.iter().any(|b| p(b).value == p(c).value))
+            .filter(|c| !worst.contains(p(c).value))
             .collect();
         if !rest.is_empty() {
             cands = rest;
@@ -268,16 +325,8 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
         }
     }
     // Indifference.
-    let unary = |v: Symbol| {
-        slot.of(PrefType::UnaryIndifferent)
-            .iter()
-            .any(|x| p(x).value == v)
-    };
-    let numeric = |v: Symbol| {
-        slot.of(PrefType::NumericIndifferent)
-            .iter()
-            .any(|x| p(x).value == v)
-    };
+    let unary = Values::of(slot.of(PrefType::UnaryIndifferent), &[], prefs);
+    let numeric = Values::of(slot.of(PrefType::NumericIndifferent), &[], prefs);
     let binary = |a: Symbol, b: Symbol| {
         slot.of(PrefType::BinaryIndifferent).iter().any(|x| {
             let (v, r) = (p(x).value, p(x).referent.expect("binary"));
@@ -288,10 +337,10 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
     let mut all_indifferent = true;
     for c in &cands {
         let v = p(c).value;
-        if unary(v) {
+        if unary.contains(v) {
             continue;
         }
-        if numeric(v) {
+        if numeric.contains(v) {
             some_numeric = true;
             continue;
         }
@@ -319,20 +368,8 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
 /// reverse of the acceptable list, each value once). Linear in the slot's preferences: a
 /// slot can hold thousands of them (CountTest).
 pub fn non_context_values(slot: &Slot, prefs: &[Option<Pref>]) -> Vec<PrefId> {
-    let p = |id: &PrefId| prefs[id.0 as usize].as_ref().expect("live preference");
-    let rejected: crate::rete::store::FxSet<Symbol> = slot
-        .of(PrefType::Reject)
-        .iter()
-        .map(|r| p(r).value)
-        .collect();
-    let mut seen = crate::rete::store::FxSet::default();
-    let mut out: Vec<PrefId> = Vec::new();
-    for a in slot.of(PrefType::Acceptable) {
-        let v = p(a).value;
-        if !rejected.contains(&v) && seen.insert(v) {
-            out.push(*a);
-        }
-    }
-    out.reverse();
-    out
+    let rejected = Values::of(slot.of(PrefType::Reject), &[], prefs);
+    first_of_each(slot.of(PrefType::Acceptable), prefs, |v| {
+        rejected.contains(v)
+    })
 }

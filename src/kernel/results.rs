@@ -75,6 +75,37 @@ pub(super) struct Record {
     pub(super) refs: u32,
 }
 
+impl Record {
+    /// The identifiers it names (with repeats).
+    fn identifiers(&self) -> Vec<Symbol> {
+        let mut out = Vec::new();
+        for c in self.conds.iter() {
+            out.extend([c.id, c.attr, c.value].into_iter().filter(|s| s.is_id()));
+        }
+        for n in self.negs.iter() {
+            if n.id.is_id() {
+                out.push(n.id);
+            }
+            for t in n
+                .pattern
+                .id
+                .iter()
+                .chain(&n.pattern.attr)
+                .chain(&n.pattern.value)
+            {
+                match t {
+                    Test::Eq(Operand::Const(c)) | Test::Rel(_, Operand::Const(c)) if c.is_id() => {
+                        out.push(*c)
+                    }
+                    Test::OneOf(cs) => out.extend(cs.iter().copied().filter(|c| c.is_id())),
+                    _ => {}
+                }
+            }
+        }
+        out
+    }
+}
+
 impl Agent {
     /// The preference a WME stands on, as Soar's `wme->preference`: for a slot's WME the
     /// first acceptable (or require) preference for its value, the one at `level` if any.
@@ -170,7 +201,7 @@ impl Agent {
                 trace,
             });
         }
-        self.records.insert(
+        self.insert_record(
             key,
             Record {
                 conds: conds.into_boxed_slice(),
@@ -178,6 +209,24 @@ impl Agent {
                 refs: 0,
             },
         );
+    }
+
+    /// Keep a record; the identifiers it names keep their table entries while it lives.
+    fn insert_record(&mut self, key: u64, r: Record) {
+        let ids = r.identifiers();
+        self.hold_ids(&ids, true);
+        if let Some(old) = self.records.insert(key, r) {
+            let ids = old.identifiers();
+            self.hold_ids(&ids, false);
+        }
+    }
+
+    /// Forget a record, letting go of the identifiers it names.
+    fn remove_record(&mut self, key: u64) -> Option<Record> {
+        let r = self.records.remove(&key)?;
+        let ids = r.identifiers();
+        self.hold_ids(&ids, false);
+        Some(r)
     }
 
     /// Drop one reference to a record, freeing it (and what only it held) at zero.
@@ -189,7 +238,7 @@ impl Agent {
             };
             r.refs = r.refs.saturating_sub(1);
             if r.refs == 0 {
-                let r = self.records.remove(&k).expect("record");
+                let r = self.remove_record(k).expect("record");
                 stack.extend(r.conds.iter().filter_map(|c| c.trace));
             }
         }
@@ -198,7 +247,7 @@ impl Agent {
     /// Free a record nothing points at (an instantiation that made no preference).
     pub(super) fn drop_record_if_unused(&mut self, key: u64) {
         if self.records.get(&key).is_some_and(|r| r.refs == 0) {
-            let r = self.records.remove(&key).expect("record");
+            let r = self.remove_record(key).expect("record");
             for t in r.conds.iter().filter_map(|c| c.trace) {
                 self.release_record(t);
             }
@@ -470,7 +519,7 @@ impl Agent {
         }
         let token: Box<[WmeId]> = grounds.iter().map(|c| c.wme).collect();
         let tts: Box<[u64]> = grounds.iter().map(|c| c.timetag).collect();
-        self.records.insert(
+        self.insert_record(
             jkey,
             Record {
                 conds: grounds.into_boxed_slice(),

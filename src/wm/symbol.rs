@@ -101,6 +101,8 @@ pub struct Symbols {
     /// run makes millions): number << 8 | letter index << 2 | impasse << 1 | goal.
     ids: Vec<u64>,
     counters: [u64; 26],
+    /// Table entries of identifiers that are gone, for reuse (names are never reused).
+    free_ids: Vec<u32>,
 }
 
 impl Symbols {
@@ -136,10 +138,25 @@ impl Symbols {
         let letter = id_letter(letter);
         let slot = (letter as u8 - b'A') as usize;
         self.counters[slot] += 1;
+        let packed = (self.counters[slot] << 8) | ((slot as u64) << 2);
+        if let Some(i) = self.free_ids.pop() {
+            self.ids[i as usize] = packed;
+            return Symbol::Id(i);
+        }
         let i = self.ids.len() as u32;
-        self.ids
-            .push((self.counters[slot] << 8) | ((slot as u64) << 2));
+        self.ids.push(packed);
         Symbol::Id(i)
+    }
+
+    /// Give back the table entry of an identifier nothing refers to any more: a later
+    /// [`Symbols::new_id`] reuses it under a new name (Soar frees its symbols the same way;
+    /// only the name counters keep growing). The caller guarantees that no `Symbol` for it
+    /// is held anywhere.
+    pub fn release_id(&mut self, id: Symbol) {
+        if let Symbol::Id(i) = id {
+            debug_assert!(!self.free_ids.contains(&i), "identifier released twice");
+            self.free_ids.push(i);
+        }
     }
 
     /// Information on an identifier.
@@ -171,7 +188,7 @@ impl Symbols {
         matches!(s, Symbol::Id(i) if self.ids[i as usize] & 2 != 0)
     }
 
-    /// Number of identifiers ever made.
+    /// Size of the identifier table (live identifiers and free entries).
     pub fn id_count(&self) -> usize {
         self.ids.len()
     }
