@@ -241,9 +241,9 @@ pub struct Agent {
     /// What substate instantiations matched, for backtracing (see `results.rs`).
     pub(super) records: FxMap<u64, super::results::Record>,
     /// The slots of each identifier.
-    pub(super) slots_of: FxMap<Symbol, Vec<usize>>,
+    pub(super) slots_of: super::by_id::ById<usize>,
     /// The WMEs of each identifier.
-    pub(super) wmes_of: FxMap<Symbol, Vec<WmeId>>,
+    pub(super) wmes_of: super::by_id::ById<WmeId>,
     /// WMEs the environment added (it removes them itself).
     pub(super) inputs: crate::rete::store::FxSet<WmeId>,
     /// Ownership state by identifier number (see `ownership.rs`).
@@ -309,8 +309,8 @@ impl Agent {
             neg_watch: FxMap::default(),
             records: FxMap::default(),
             new_justifications: Vec::new(),
-            slots_of: FxMap::default(),
-            wmes_of: FxMap::default(),
+            slots_of: Default::default(),
+            wmes_of: Default::default(),
             free_slots: Vec::new(),
             inputs: Default::default(),
             own: Vec::new(),
@@ -495,7 +495,7 @@ impl Agent {
         self.add_buffer.push(w);
         self.set_buffered(w, BUFFERED_ADD);
         self.stats.wme_additions += 1;
-        self.wmes_of.entry(id).or_default().push(w);
+        self.wmes_of.push(id, w);
         self.link_added(Some(id), value);
         if self.tracer.wants(4) {
             let e = Event::Wme {
@@ -865,7 +865,7 @@ impl Agent {
         }
         let _ = rule;
         let ctx = Ctx::new(&self.wm, &self.syms);
-        let b = bindings(&p.lhs, token, &ctx);
+        let b = bindings(&p.lhs, &token.wmes, &ctx);
         let bound = |v: &RhsValue| match v {
             RhsValue::Var(x) => b.get(*x as usize).copied().flatten(),
             RhsValue::Const(c) => Some(*c),
@@ -958,13 +958,7 @@ impl Agent {
         let prod_idx = self.by_rule[&p.rule];
         let prod = self.prods[prod_idx].take().expect("live production");
         let ctx = Ctx::new(&self.wm, &self.syms);
-        let mut b = bindings(
-            &prod.lhs,
-            &Token {
-                wmes: p.token.clone(),
-            },
-            &ctx,
-        );
+        let mut b = bindings(&prod.lhs, &p.token, &ctx);
         b.resize(prod.nvars, None);
         let key = self.next_inst;
         self.next_inst += 1;
@@ -1083,7 +1077,7 @@ impl Agent {
                 token: p.token,
                 key: p.key,
                 level,
-                prefs: made.clone(),
+                prefs: made,
                 o: p.o,
                 gds_done: false,
                 goal,
@@ -1091,6 +1085,7 @@ impl Agent {
         );
         if level > 1 {
             // Results, and bottom-up: a justification below the top returns its own.
+            let made = self.insts[&key].prefs.clone();
             let mut j = self.learn(key, level, &made);
             self.drop_record_if_unused(key);
             while let Some(k) = j {
@@ -1201,7 +1196,7 @@ impl Agent {
             }
         };
         self.slot_index.insert((id, attr), s);
-        self.slots_of.entry(id).or_default().push(s);
+        self.slots_of.push(id, s);
         s
     }
 
@@ -1440,28 +1435,56 @@ impl Agent {
     }
 
     pub(super) fn sync_acceptable_wmes(&mut self, s: usize) {
-        // A state can have hundreds of proposed operators (Manners): sets, not scans.
+        // A state can have hundreds of proposed operators (Manners): sets above a
+        // handful, scans below.
+        const SCAN: usize = 8;
         let mut wanted: Vec<Symbol> = Vec::new();
         let mut wanted_set: FxSet<Symbol> = FxSet::default();
+        let n = self.slots[s].of(PrefType::Require).len()
+            + self.slots[s].of(PrefType::Acceptable).len();
+        let big = n > SCAN;
         for t in [PrefType::Require, PrefType::Acceptable] {
             for p in self.slots[s].of(t) {
                 let v = self.pref(*p).value;
-                if wanted_set.insert(v) {
+                let new = if big {
+                    wanted_set.insert(v)
+                } else {
+                    !wanted.contains(&v)
+                };
+                if new {
                     wanted.push(v);
                 }
             }
         }
+        let is_wanted = |v: &Symbol| {
+            if big {
+                wanted_set.contains(v)
+            } else {
+                wanted.contains(v)
+            }
+        };
         let existing = std::mem::take(&mut self.slots[s].acceptable_wmes);
         let mut kept = Vec::with_capacity(existing.len());
         let mut gone = Vec::new();
         for (v, w) in existing {
-            if wanted_set.contains(&v) {
+            if is_wanted(&v) {
                 kept.push((v, w));
             } else {
                 gone.push((v, w));
             }
         }
-        let have: FxSet<Symbol> = kept.iter().map(|(v, _)| *v).collect();
+        let have: Option<FxSet<Symbol>> =
+            (kept.len() > SCAN).then(|| kept.iter().map(|(v, _)| *v).collect());
+        let had = |v: &Symbol, kept: &[(Symbol, WmeId)]| match &have {
+            Some(set) => set.contains(v),
+            None => kept.iter().any(|(x, _)| x == v),
+        };
+        let mut added = Vec::new();
+        for v in &wanted {
+            if !had(v, &kept) {
+                added.push(*v);
+            }
+        }
         self.slots[s].acceptable_wmes = kept;
         for (v, w) in gone {
             // Losing the acceptable preference of the selected operator removes it at once.
@@ -1476,20 +1499,20 @@ impl Agent {
             }
             self.wm_remove(w);
         }
+        if added.is_empty() {
+            return;
+        }
         let (id, attr) = (self.slots[s].id, self.slots[s].attr);
-        let mut added = Vec::new();
-        for v in wanted {
-            if !have.contains(&v) {
-                let w = self.wm_add(id, attr, v, true);
-                added.push((v, w));
-            }
-        }
         // New values go in front, the newest first, as Soar's slot lists are.
-        if !added.is_empty() {
-            added.reverse();
-            added.append(&mut self.slots[s].acceptable_wmes);
-            self.slots[s].acceptable_wmes = added;
+        let mut made: Vec<(Symbol, WmeId)> =
+            Vec::with_capacity(added.len() + self.slots[s].acceptable_wmes.len());
+        for v in added {
+            let w = self.wm_add(id, attr, v, true);
+            made.push((v, w));
         }
+        made.reverse();
+        made.append(&mut self.slots[s].acceptable_wmes);
+        self.slots[s].acceptable_wmes = made;
     }
 
     pub(super) fn remove_operator(&mut self, s: usize) {

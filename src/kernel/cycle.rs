@@ -530,13 +530,7 @@ impl Agent {
             return false;
         };
         let ctx = crate::rete::Ctx::new(&self.wm, &self.syms);
-        let b = crate::rete::bindings(
-            &prod.lhs,
-            &crate::rete::Token {
-                wmes: p.token.clone(),
-            },
-            &ctx,
-        );
+        let b = crate::rete::bindings(&prod.lhs, &p.token, &ctx);
         for a in &prod.actions {
             if let super::production::Action::Make {
                 id: super::production::RhsValue::Var(v),

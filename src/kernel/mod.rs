@@ -11,6 +11,7 @@
 
 mod agent;
 pub mod bench;
+mod by_id;
 mod cycle;
 pub mod exploration;
 pub mod load;

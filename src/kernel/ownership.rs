@@ -441,12 +441,7 @@ impl Agent {
             }
         }
         let mut problems = Vec::new();
-        let mut live: Vec<Symbol> = self
-            .wmes_of
-            .keys()
-            .chain(self.slots_of.keys())
-            .copied()
-            .collect();
+        let mut live: Vec<Symbol> = self.wmes_of.keys().chain(self.slots_of.keys()).collect();
         live.sort_by_key(|s| match s {
             Symbol::Id(i) => *i,
             _ => 0,

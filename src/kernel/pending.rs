@@ -75,6 +75,13 @@ impl PendingQueue {
         let p = self.items[i].take().expect("a waiting match");
         self.count(p.level, p.o, false);
         self.live -= 1;
+        if self.live == 0 && i + 1 == self.items.len() {
+            // The usual case: the queue ran dry from its newest end. Start afresh.
+            self.items.clear();
+            self.older_same_hash.clear();
+            self.hashes.clear();
+            self.newest.clear();
+        }
         p
     }
 

@@ -117,6 +117,6 @@ pub trait Matcher {
 
 /// The bindings of an instantiation: each variable bound by a top-level positive pattern
 /// with its value (others `None`).
-pub fn bindings(rule: &Rule, token: &Token, ctx: &Ctx) -> Vec<Option<Symbol>> {
-    naive::bindings_of(rule, &token.wmes, ctx)
+pub fn bindings(rule: &Rule, wmes: &[WmeId], ctx: &Ctx) -> Vec<Option<Symbol>> {
+    naive::bindings_of(rule, wmes, ctx)
 }
