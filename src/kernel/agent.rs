@@ -1284,7 +1284,7 @@ impl Agent {
         let p = self.pref(pid).clone();
         if let Some(&s) = self.slot_index.get(&(p.id, p.attr)) {
             let list = &mut self.slots[s].lists[p.ty.index()];
-            if let Some(i) = list.iter().position(|q| *q == pid) {
+            if let Some(i) = find_from_both_ends(list, pid) {
                 list.remove(i);
             }
             self.mark_changed(s);
@@ -1526,4 +1526,22 @@ impl Agent {
         self.ownership();
         self.flush_wm();
     }
+}
+
+/// The position of `x` in `list`, looking from both ends at once: a slot can hold hundreds
+/// of preferences, and an instantiation's retraction usually takes away one of the newest
+/// (at the front) or the oldest (at the back).
+fn find_from_both_ends(list: &[PrefId], x: PrefId) -> Option<usize> {
+    let (mut i, mut j) = (0usize, list.len());
+    while i < j {
+        if list[i] == x {
+            return Some(i);
+        }
+        j -= 1;
+        if list[j] == x {
+            return Some(j);
+        }
+        i += 1;
+    }
+    None
 }

@@ -102,11 +102,15 @@ pub fn run() -> Vec<(String, f64, String)> {
         );
         return rows;
     };
-    let agents = shared.join("soar-agents");
-    let work: [Workload; 4] = [
+    const MANNERS: &[&str] = &[
+        "srand 3",
+        "decide indifferent-selection --epsilon-greedy",
+        "decide indifferent-selection --epsilon 0",
+    ];
+    let work: [Workload; 6] = [
         (
             "kernel.hanoi",
-            "soar-unit/FunctionalTests_testTowersOfHanoi.soar",
+            "soar-agents/soar-unit/FunctionalTests_testTowersOfHanoi.soar",
             &[],
             3000,
             5,
@@ -114,7 +118,7 @@ pub fn run() -> Vec<(String, f64, String)> {
         ),
         (
             "kernel.wait_decision",
-            "soar-perf/wait.soar",
+            "soar-agents/soar-perf/wait.soar",
             &[],
             1_000_000,
             3,
@@ -122,7 +126,7 @@ pub fn run() -> Vec<(String, f64, String)> {
         ),
         (
             "kernel.count_test",
-            "soar-unit/FunctionalTests_testCountTest.soar",
+            "soar-agents/soar-unit/FunctionalTests_testCountTest.soar",
             &["chunk never"],
             70_000,
             3,
@@ -130,15 +134,33 @@ pub fn run() -> Vec<(String, f64, String)> {
         ),
         (
             "kernel.arithmetic",
-            "soar-perf/arithmetic.soar",
+            "soar-agents/soar-perf/arithmetic.soar",
             &["srand 3"],
             60_000,
             3,
             false,
         ),
+        // Miss Manners, Soar port B, run as ../shared/bench/README.md says (valid with
+        // 624 and 2272 decisions and the seating it prints).
+        (
+            "kernel.manners32",
+            "bench/manners/manners32-idiomatic.soar",
+            MANNERS,
+            100_000,
+            3,
+            false,
+        ),
+        (
+            "kernel.manners64",
+            "bench/manners/manners64-idiomatic.soar",
+            MANNERS,
+            100_000,
+            3,
+            false,
+        ),
     ];
     for (name, file, pre, limit, trials, per) in work {
-        let path = agents.join(file);
+        let path = shared.join(file);
         let mut times = Vec::new();
         let mut last = None;
         for _ in 0..trials {

@@ -265,8 +265,10 @@ impl Agent {
                     Some(x) => x.stage.to_owned(),
                     None => "unique".into(),
                 };
+                // Only the JSON trace shows the candidates (and Manners has hundreds).
                 let all = sem
                     .as_ref()
+                    .filter(|_| self.tracer.wants_json())
                     .map(|x| x.candidates.clone())
                     .unwrap_or_default();
                 let candidates = all

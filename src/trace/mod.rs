@@ -164,6 +164,11 @@ impl Tracer {
             || ((self.text.is_some() || self.captured.is_some()) && self.watch >= level)
     }
 
+    /// Whether the JSON trace is on (only it shows a decision's candidates).
+    pub fn wants_json(&self) -> bool {
+        self.json.is_some()
+    }
+
     /// Record an event.
     pub fn emit(&mut self, e: &Event) {
         if let Some(j) = self.json.as_mut()
