@@ -244,6 +244,9 @@ pub struct Agent {
     pub(super) slots_of: super::by_id::ById<usize>,
     /// The WMEs of each identifier.
     pub(super) wmes_of: super::by_id::ById<WmeId>,
+    /// Per WME (by arena index): its position in its identifier's `wmes_of` list, so that
+    /// removing one of the thousands of WMEs of a state is constant-time.
+    pub(super) wme_pos: Vec<u32>,
     /// WMEs the environment added (it removes them itself).
     pub(super) inputs: crate::rete::store::FxSet<WmeId>,
     /// Ownership state by identifier number (see `ownership.rs`).
@@ -311,6 +314,7 @@ impl Agent {
             new_justifications: Vec::new(),
             slots_of: Default::default(),
             wmes_of: Default::default(),
+            wme_pos: Vec::new(),
             free_slots: Vec::new(),
             inputs: Default::default(),
             own: Vec::new(),
@@ -495,7 +499,13 @@ impl Agent {
         self.add_buffer.push(w);
         self.set_buffered(w, BUFFERED_ADD);
         self.stats.wme_additions += 1;
+        let pos = self.wmes_of.get(&id).map_or(0, |l| l.len()) as u32;
         self.wmes_of.push(id, w);
+        let i = w.0 as usize;
+        if self.wme_pos.len() <= i {
+            self.wme_pos.resize(i + 1, 0);
+        }
+        self.wme_pos[i] = pos;
         self.link_added(Some(id), value);
         if self.tracer.wants(4) {
             let e = Event::Wme {
@@ -530,8 +540,12 @@ impl Agent {
             (x.id, x.value)
         };
         if let Some(ws) = self.wmes_of.get_mut(&id) {
-            if let Some(i) = ws.iter().position(|x| *x == w) {
+            let i = self.wme_pos[w.0 as usize] as usize;
+            if ws.get(i) == Some(&w) {
                 ws.swap_remove(i);
+                if let Some(&moved) = ws.get(i) {
+                    self.wme_pos[moved.0 as usize] = i as u32;
+                }
             }
             if ws.is_empty() {
                 self.wmes_of.remove(&id);
@@ -757,9 +771,12 @@ impl Agent {
     /// (what an environment reads under the output link).
     pub fn children(&self, id: Symbol) -> Vec<(Symbol, Symbol, WmeId)> {
         let mut v: Vec<(u64, Symbol, Symbol, WmeId)> = self
-            .wm
-            .iter()
-            .filter(|(_, w)| w.id == id && !w.acceptable)
+            .wmes_of
+            .get(&id)
+            .into_iter()
+            .flatten()
+            .map(|&i| (i, self.wm.wme(i)))
+            .filter(|(_, w)| !w.acceptable)
             .map(|(i, w)| (w.timetag, w.attr, w.value, i))
             .collect();
         v.sort_by_key(|x| x.0);
