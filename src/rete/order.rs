@@ -83,6 +83,23 @@ pub(crate) fn cost(p: &Pattern, bound: &[bool], hints: &Hints) -> f64 {
     let value_is_id = p.value.iter().any(|t| {
         matches!(t, Test::Eq(Operand::Var(v)) if bound[*v as usize] && hints.id_vars[*v as usize])
     });
+    // A pattern on a known object and attribute that binds nothing new only filters
+    // (`(<g2> ^sex <> <s1>)`): it is a check, and one with a relational test is the
+    // sharper check (`<>` counts here: it drops a value the object may well have).
+    let filter = known(id)
+        && known(attr)
+        && !known(value)
+        && declared.is_none()
+        && !p.acceptable
+        && p.value
+            .iter()
+            .any(|t| matches!(t, Test::Rel(..) | Test::OneOf(_)))
+        && p.value
+            .iter()
+            .all(|t| !matches!(t, Test::Eq(Operand::Var(v)) if !bound[*v as usize]));
+    if filter {
+        return 0.8;
+    }
     let mut c = match (known(id), known(attr), known(value)) {
         (true, true, true) => 0.9,
         (true, true, false) if declared.is_some() => declared.unwrap_or(1).max(1) as f64,
@@ -352,6 +369,31 @@ mod tests {
         // The seating first (the state's first attribute), then its ^name2 (the object
         // reached most recently), then the guest found by name before the guest check.
         assert_eq!(plan(&conds, &[false; 4], &hints(&conds)), vec![0, 2, 3, 1]);
+    }
+
+    /// Manners' `find-seating`: once the second guest is reached by hobby, its
+    /// `(<g2> ^sex <> <s1>)` filters before the guest check (it halves the matches, the
+    /// check keeps them all).
+    #[test]
+    fn relational_filter_before_existence_check() {
+        let mut syms = Symbols::new();
+        let (guest, hobby, sex) = (syms.str("guest"), syms.str("hobby"), syms.str("sex"));
+        let c = |s| vec![Test::Eq(Operand::Const(s))];
+        let mut sid = v(0);
+        sid.push(Test::Goal);
+        // (<g1> ^hobby <h> ^sex <s1>) (<g2> ^hobby <h>) (state <s> ^guest <g2>)
+        // (<g2> ^sex <> <s1>), with <s>, <g1> bound above.
+        let conds = vec![
+            Cond::Pos(pat(v(1), c(hobby), v(3))),
+            Cond::Pos(pat(v(1), c(sex), v(4))),
+            Cond::Pos(pat(v(2), c(hobby), v(3))),
+            Cond::Pos(pat(sid, c(guest), v(2))),
+            Cond::Pos(pat(v(2), c(sex), vec![Test::Rel(Rel::Ne, Operand::Var(4))])),
+        ];
+        let bound = [true, true, false, false, false];
+        let order = plan(&conds, &bound, &hints(&conds));
+        let at = |i| order.iter().position(|&x| x == i).expect("placed");
+        assert!(at(2) < at(4) && at(4) < at(3), "{order:?}");
     }
 
     #[test]
