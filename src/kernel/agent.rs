@@ -880,6 +880,9 @@ impl Agent {
             DeclaredSupport::I => return false,
             DeclaredSupport::Undeclared => {}
         }
+        if !p.may_test_operator {
+            return false;
+        }
         let _ = rule;
         let ctx = Ctx::new(&self.wm, &self.syms);
         let b = bindings(&p.lhs, &token.wmes, &ctx);
@@ -1340,8 +1343,9 @@ impl Agent {
     /// Assert the preferences of newly fired instantiations (o-rejects first).
     pub(super) fn assert_new_preferences(&mut self, fired: &[u64]) {
         for k in fired.iter().rev() {
-            let prefs = self.insts[k].prefs.clone();
-            for pid in prefs.iter().rev() {
+            let n = self.insts[k].prefs.len();
+            for i in (0..n).rev() {
+                let pid = &self.insts[k].prefs[i];
                 let p = self.pref(*pid).clone();
                 if p.ty == PrefType::Reject
                     && p.o_supported
@@ -1366,15 +1370,16 @@ impl Agent {
             }
         }
         for k in fired.iter().rev() {
-            let prefs = self.insts[k].prefs.clone();
-            for pid in prefs.iter().rev() {
+            let n = self.insts[k].prefs.len();
+            for i in (0..n).rev() {
+                let pid = self.insts[k].prefs[i];
                 let Some(p) = self.prefs[pid.0 as usize].as_ref() else {
                     continue;
                 };
                 if p.ty == PrefType::Reject && p.o_supported {
                     continue;
                 }
-                self.add_pref_to_tm(*pid);
+                self.add_pref_to_tm(pid);
             }
         }
     }

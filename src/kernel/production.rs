@@ -141,6 +141,10 @@ pub struct Production {
     pub interrupt: bool,
     /// Number of times it fired.
     pub firings: u64,
+    /// Some top-level condition may match a selected operator (`^operator`, not `+`, or
+    /// a variable attribute): without one, Soar 9.6's rule gives no o-support, and the
+    /// kernel classifies a match without computing its bindings.
+    pub may_test_operator: bool,
 }
 
 /// Why a production could not be loaded.
@@ -310,7 +314,18 @@ impl Production {
         } else {
             DeclaredSupport::Undeclared
         };
+        let operator = syms.str("operator");
+        let may_test_operator = lhs.rule.positives().any(|pat| {
+            !pat.acceptable
+                && pat.attr.iter().all(|t| match t {
+                    crate::rete::cond::Test::Eq(crate::rete::cond::Operand::Const(a)) => {
+                        *a == operator
+                    }
+                    _ => true,
+                })
+        });
         Ok(Production {
+            may_test_operator,
             name: p.name.clone(),
             ast: p.clone(),
             nvars: letters.len(),
