@@ -99,8 +99,10 @@ pub(crate) enum Kind {
 }
 
 /// A bucket of a node's memory.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct BBucket {
+    /// Its key (so that emptying it needs no walk up a token to recompute the key).
+    pub key: Key,
     /// First token.
     pub head: u32,
     /// Number of tokens.
@@ -109,6 +111,18 @@ pub(crate) struct BBucket {
     pub next: u32,
     /// Previous bucket of the same node.
     pub prev: u32,
+}
+
+impl Default for BBucket {
+    fn default() -> Self {
+        BBucket {
+            key: [PAD; 3],
+            head: NONE,
+            len: 0,
+            next: NONE,
+            prev: NONE,
+        }
+    }
 }
 
 /// A beta node.
@@ -213,6 +227,7 @@ impl Rete {
         }
         let first = self.nodes[node].first_bucket;
         let b = self.buckets.alloc(super::beta::BBucket {
+            key: *key,
             head: NONE,
             len: 0,
             next: first,
@@ -227,9 +242,8 @@ impl Rete {
     }
 
     /// Take token `t` out of its node's memory; unlink the node from its alpha memory if
-    /// the memory became empty. The token's ancestors must still be live (the key of an
-    /// emptied bucket is recomputed from them).
-    pub(crate) fn mem_remove(&mut self, t: u32, wm: &WorkingMemory) {
+    /// the memory became empty. An emptied bucket leaves the table under the key it keeps.
+    pub(crate) fn mem_remove(&mut self, t: u32) {
         let tok = self.toks.pool[t];
         let (node, b) = (tok.node, tok.bucket);
         if tok.mem_prev != NONE {
@@ -242,7 +256,7 @@ impl Rete {
         }
         self.buckets[b].len -= 1;
         if self.buckets[b].len == 0 && self.nodes[node].single != b {
-            let key = self.left_key(node, t, wm);
+            let key = self.buckets[b].key;
             self.left.remove(node, self.nodes[node].mask(), &key);
             let BBucket { next, prev, .. } = self.buckets[b];
             if prev != NONE {

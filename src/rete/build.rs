@@ -305,6 +305,7 @@ impl Rete {
             NONE
         } else {
             self.buckets.alloc(super::beta::BBucket {
+                key: [super::alpha::PAD; 3],
                 head: NONE,
                 len: 0,
                 next: NONE,

@@ -3,7 +3,7 @@
 //!
 //! Token deletion is tree-based (Doorenbos): a token's children are deleted before the
 //! token, so a production token can still read its WMEs from its ancestors when it is
-//! reported as retracted, and an emptied memory bucket can recompute its key.
+//! reported as retracted.
 
 use super::beta::Kind;
 use super::network::Rete;
@@ -31,7 +31,7 @@ impl Rete {
             Kind::Partner { .. } => self.partner_deleted(node, t, cx),
             _ => {}
         }
-        self.mem_remove(t, cx.wm);
+        self.mem_remove(t);
         self.toks.unlink_and_free(t);
         self.counters.tokens_deleted += 1;
     }
