@@ -521,3 +521,31 @@ fn describe_shows_the_join_order() {
     assert!(lines.last().expect("p line").contains(" p "));
     insta::assert_snapshot!(text);
 }
+
+/// Emptied memory buckets are kept for their key's return and swept once they outnumber
+/// the others: thousands of distinct join keys passing through leave the table small, and
+/// matches through kept and swept buckets stay right.
+#[test]
+fn emptied_buckets_are_reused_then_swept() {
+    let mut w = World::new();
+    let r = w.rule("<x> ^a <v>; <y> ^b <v>");
+    let base = w.rete.stats().beta_buckets;
+    let y = w.add("Y1", "b", "7");
+    // A key that comes and goes reuses its bucket.
+    for _ in 0..3 {
+        let x = w.add("X1", "a", "7");
+        assert_eq!(w.matches(r), vec![vec![x, y]]);
+        w.remove(x);
+        assert!(w.matches(r).is_empty());
+    }
+    // 5,000 distinct keys, each added and removed.
+    for k in 0..5000 {
+        let x = w.add("X1", "a", &k.to_string());
+        w.remove(x);
+    }
+    w.changes();
+    let held = w.rete.stats().beta_buckets;
+    assert!(held < base + 1100, "{held} buckets held after 5,000 keys");
+    let x = w.add("X1", "a", "7");
+    assert_eq!(w.matches(r), vec![vec![x, y]]);
+}

@@ -202,6 +202,9 @@ impl Rete {
             b => b,
         };
         let head = self.buckets[b].head;
+        if head == NONE && self.nodes[node].single != b {
+            self.empty_buckets -= 1;
+        }
         {
             let tok = &mut self.toks.pool[t];
             tok.mem_next = head;
@@ -226,6 +229,8 @@ impl Rete {
             return b;
         }
         let first = self.nodes[node].first_bucket;
+        // A new bucket counts as empty until its first token arrives.
+        self.empty_buckets += 1;
         let b = self.buckets.alloc(super::beta::BBucket {
             key: *key,
             head: NONE,
@@ -256,23 +261,53 @@ impl Rete {
         }
         self.buckets[b].len -= 1;
         if self.buckets[b].len == 0 && self.nodes[node].single != b {
-            let key = self.buckets[b].key;
-            self.left.remove(node, self.nodes[node].mask(), &key);
-            let BBucket { next, prev, .. } = self.buckets[b];
-            if prev != NONE {
-                self.buckets[prev].next = next;
-            } else {
-                self.nodes[node].first_bucket = next;
-            }
-            if next != NONE {
-                self.buckets[next].prev = prev;
-            }
-            self.buckets.free(b);
+            self.empty_buckets += 1;
         }
         let n = &mut self.nodes[node];
         n.count -= 1;
         if n.count == 0 && n.linked {
             self.unlink(node);
+        }
+    }
+
+    /// Drop empty bucket `b` of `node` from the table and the node's list.
+    fn drop_bucket(&mut self, node: u32, b: u32) {
+        let key = self.buckets[b].key;
+        self.left.remove(node, self.nodes[node].mask(), &key);
+        let BBucket { next, prev, .. } = self.buckets[b];
+        if prev != NONE {
+            self.buckets[prev].next = next;
+        } else {
+            self.nodes[node].first_bucket = next;
+        }
+        if next != NONE {
+            self.buckets[next].prev = prev;
+        }
+        self.buckets.free(b);
+        self.empty_buckets -= 1;
+    }
+
+    /// Drop `node`'s empty buckets.
+    pub(crate) fn drop_empty_buckets(&mut self, node: u32) {
+        let mut b = self.nodes[node].first_bucket;
+        while b != NONE {
+            let next = self.buckets[b].next;
+            if self.buckets[b].len == 0 && self.nodes[node].single != b {
+                self.drop_bucket(node, b);
+            }
+            b = next;
+        }
+    }
+
+    /// Drop every empty bucket once they outnumber the others (memory stays bounded by
+    /// the live tokens' keys, not by every key ever seen).
+    pub(crate) fn sweep_buckets_if_many(&mut self) {
+        if self.empty_buckets < 1024 || self.empty_buckets * 2 < self.buckets.live() {
+            return;
+        }
+        let nodes: Vec<u32> = self.nodes.iter().map(|(i, _)| i).collect();
+        for node in nodes {
+            self.drop_empty_buckets(node);
         }
     }
 

@@ -75,6 +75,9 @@ pub struct Rete {
     pub(crate) buckets: Pool<BBucket>,
     /// (node, key) → bucket of the node's memory, for hashed memories.
     pub(crate) left: BucketMap,
+    /// Hashed memory buckets that are empty but kept (a key usually comes back soon: the
+    /// next operator's `^name`); swept when they outnumber the rest.
+    pub(crate) empty_buckets: usize,
     pub(crate) prods: Vec<Option<Prod>>,
     pub(crate) share: FxMap<ShareKey, u32>,
     /// Which WMEs (by arena index) the network holds.
@@ -106,6 +109,7 @@ impl Rete {
             toks: Tokens::default(),
             buckets: Pool::default(),
             left: BucketMap::default(),
+            empty_buckets: 0,
             prods: Vec::new(),
             share: FxMap::default(),
             known: Vec::new(),

@@ -54,6 +54,7 @@ impl Rete {
 
     /// Put the changes of the call that is ending in canonical order.
     pub(crate) fn finish_call(&mut self) {
+        self.sweep_buckets_if_many();
         let (mark, len) = (self.mark, self.changes.len());
         if self.canonical && len - mark > 1 {
             let seg = &mut self.changes[mark..];

@@ -78,6 +78,7 @@ impl Rete {
         {
             self.share.remove(&key);
         }
+        self.drop_empty_buckets(node);
         let single = self.nodes[node].single;
         if single != NONE {
             self.buckets.free(single);

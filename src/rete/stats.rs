@@ -44,6 +44,8 @@ pub struct Stats {
     pub wmes: usize,
     /// Tokens in beta memories.
     pub tokens: usize,
+    /// Beta-memory buckets held (the non-empty ones and the empty ones kept for reuse).
+    pub beta_buckets: usize,
     /// Size of one token record in bytes.
     pub token_size: usize,
     /// Bytes held for tokens: records (with free slots), buckets and hash entries.
@@ -118,6 +120,7 @@ impl Rete {
             alpha_entries: self.alpha.entries.live(),
             wmes: self.known.iter().filter(|k| **k).count(),
             tokens: self.toks.pool.live(),
+            beta_buckets: self.buckets.live(),
             token_size: size_of::<Tok>(),
             counters: self.counters,
             ..Stats::default()
