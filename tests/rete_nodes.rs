@@ -538,14 +538,26 @@ fn emptied_buckets_are_reused_then_swept() {
         w.remove(x);
         assert!(w.matches(r).is_empty());
     }
-    // 5,000 distinct keys, each added and removed.
-    for k in 0..5000 {
+    // 5,000 distinct keys on both sides, each matched and removed.
+    let alpha_base = w.rete.stats().alpha_buckets;
+    for k in 100..5100 {
         let x = w.add("X1", "a", &k.to_string());
+        let z = w.add("Y2", "b", &k.to_string());
+        assert_eq!(w.matches(r), vec![vec![x, z]]);
         w.remove(x);
+        w.remove(z);
     }
     w.changes();
     let held = w.rete.stats().beta_buckets;
-    assert!(held < base + 1100, "{held} buckets held after 5,000 keys");
+    assert!(
+        held < base + 1100,
+        "{held} beta buckets held after 5,000 keys"
+    );
+    let held = w.rete.stats().alpha_buckets;
+    assert!(
+        held < alpha_base + 1100,
+        "{held} alpha buckets held after 5,000 keys"
+    );
     let x = w.add("X1", "a", "7");
     assert_eq!(w.matches(r), vec![vec![x, y]]);
 }

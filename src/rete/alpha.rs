@@ -210,6 +210,9 @@ pub(crate) struct AlphaNet {
     /// Per WME (by arena index): head of its entry list.
     pub wme_entries: Vec<u32>,
     dispatch: FxMap<BucketKey, Vec<u32>>,
+    /// Hashed index buckets emptied by WME removals but kept for their key's return;
+    /// swept when they outnumber the rest.
+    empty: usize,
     mask_users: [u32; 8],
     used_masks: Vec<u8>,
     by_spec: FxMap<AmemSpec, u32>,
@@ -254,8 +257,19 @@ impl AlphaNet {
                 self.amems[a].count -= 1;
                 out.push(a);
             }
-            self.unlink_entry(e, wme);
+            self.unlink_entry(e, wme, true);
             e = next;
+        }
+        if self.empty >= 1024 && self.empty * 2 >= self.buckets.live() {
+            let buckets = &mut self.buckets;
+            self.map.retain(|b| {
+                let keep = buckets[b].len > 0;
+                if !keep {
+                    buckets.free(b);
+                }
+                keep
+            });
+            self.empty = 0;
         }
     }
 
@@ -270,6 +284,9 @@ impl AlphaNet {
     fn insert_entry(&mut self, index: u32, w: WmeId, wme: &Wme) {
         let b = self.bucket_for(index, wme);
         let head = self.buckets[b].head;
+        if head == NONE && self.indexes[index].mask != 0 {
+            self.empty -= 1;
+        }
         let e = self.entries.alloc(Entry {
             wme: w.0,
             next: head,
@@ -297,11 +314,14 @@ impl AlphaNet {
         }
         let b = self.buckets.alloc(ABucket { head: NONE, len: 0 });
         self.map.insert(index, mask, &key, b);
+        self.empty += 1;
         b
     }
 
-    /// Unlink entry `e` from its bucket (not from its WME's list) and free it.
-    fn unlink_entry(&mut self, e: u32, wme: &Wme) {
+    /// Unlink entry `e` from its bucket (not from its WME's list) and free it; an emptied
+    /// bucket is kept for its key's return when `keep` (a WME leaving), else dropped (its
+    /// index going).
+    fn unlink_entry(&mut self, e: u32, wme: &Wme, keep: bool) {
         let Entry {
             next,
             prev,
@@ -320,8 +340,12 @@ impl AlphaNet {
         self.buckets[bucket].len -= 1;
         let mask = self.indexes[index].mask;
         if self.buckets[bucket].len == 0 && mask != 0 {
-            self.map.remove(index, mask, &masked(fields(wme), mask));
-            self.buckets.free(bucket);
+            if keep {
+                self.empty += 1;
+            } else {
+                self.map.remove(index, mask, &masked(fields(wme), mask));
+                self.buckets.free(bucket);
+            }
         }
         self.entries.free(e);
     }
@@ -446,7 +470,7 @@ impl AlphaNet {
                     } else {
                         self.entries[prev].next_of_wme = next;
                     }
-                    self.unlink_entry(e, &wme);
+                    self.unlink_entry(e, &wme, false);
                 } else {
                     prev = e;
                 }

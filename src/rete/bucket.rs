@@ -154,6 +154,13 @@ impl BucketMap {
         }
     }
 
+    /// Keep only the buckets `keep` says to (all owners, all arities).
+    pub(crate) fn retain(&mut self, mut keep: impl FnMut(u32) -> bool) {
+        self.one.retain(|_, b| keep(*b));
+        self.two.retain(|_, b| keep(*b));
+        self.three.retain(|_, b| keep(*b));
+    }
+
     /// Forget the bucket of `owner` for `k`.
     #[inline]
     pub(crate) fn remove(&mut self, owner: u32, mask: u8, k: &Key) {

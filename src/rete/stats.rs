@@ -46,6 +46,8 @@ pub struct Stats {
     pub tokens: usize,
     /// Beta-memory buckets held (the non-empty ones and the empty ones kept for reuse).
     pub beta_buckets: usize,
+    /// Alpha-index buckets held (non-empty and kept empty ones).
+    pub alpha_buckets: usize,
     /// Size of one token record in bytes.
     pub token_size: usize,
     /// Bytes held for tokens: records (with free slots), buckets and hash entries.
@@ -121,6 +123,7 @@ impl Rete {
             wmes: self.known.iter().filter(|k| **k).count(),
             tokens: self.toks.pool.live(),
             beta_buckets: self.buckets.live(),
+            alpha_buckets: self.alpha.buckets.live(),
             token_size: size_of::<Tok>(),
             counters: self.counters,
             ..Stats::default()
