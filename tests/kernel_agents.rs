@@ -117,3 +117,31 @@ fn towers_of_hanoi_first_decisions_follow_soars_trace_with_both_matchers() {
         assert_eq!(decisions(&t), want[..n as usize]);
     }
 }
+
+/// A production's precomputed binders give the same bindings as the matcher's reading of
+/// the left-hand side, for every match of every production along a Towers of Hanoi run.
+#[test]
+fn precomputed_bindings_equal_the_matchers() {
+    let Some(p) = common::soar_agent("soar-unit/FunctionalTests_testTowersOfHanoi.soar") else {
+        return;
+    };
+    let mut a = agent_for(&p, Box::new(Rete::new()));
+    a.tracer.watch = 0;
+    let names: Vec<String> = a.productions().map(|p| p.name.clone()).collect();
+    let mut compared = 0;
+    for _ in 0..60 {
+        a.run(Some(1));
+        let ctx = cognicell::rete::Ctx::new(&a.wm, &a.syms);
+        for n in &names {
+            let prod = a.production(n).expect("production");
+            for t in a.matches(n) {
+                let want = cognicell::rete::bindings(&prod.lhs, &t.wmes, &ctx);
+                let got = prod.bind(&t.wmes, &a.wm);
+                assert_eq!(got[..want.len()], want[..], "{n}");
+                assert!(got[want.len()..].iter().all(Option::is_none), "{n}");
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared > 100, "only {compared} matches compared");
+}

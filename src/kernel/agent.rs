@@ -16,7 +16,7 @@ use super::production::{Action, DeclaredSupport, PrefType, Production, Productio
 use super::rhs::{self, FnCtx, Halt};
 use crate::lang::ast;
 use crate::rete::store::{FxMap, FxSet};
-use crate::rete::{Ctx, MatchChange, Matcher, RuleId, Token, bindings};
+use crate::rete::{Ctx, MatchChange, Matcher, RuleId, Token};
 use crate::trace::{Event, Tracer};
 use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
 use rand::SeedableRng;
@@ -884,8 +884,7 @@ impl Agent {
             return false;
         }
         let _ = rule;
-        let ctx = Ctx::new(&self.wm, &self.syms);
-        let b = bindings(&p.lhs, &token.wmes, &ctx);
+        let b = p.bind(&token.wmes, &self.wm);
         let bound = |v: &RhsValue| match v {
             RhsValue::Var(x) => b.get(*x as usize).copied().flatten(),
             RhsValue::Const(c) => Some(*c),
@@ -977,9 +976,7 @@ impl Agent {
     pub(super) fn fire(&mut self, p: Pending) -> u64 {
         let prod_idx = self.by_rule[&p.rule];
         let prod = self.prods[prod_idx].take().expect("live production");
-        let ctx = Ctx::new(&self.wm, &self.syms);
-        let mut b = bindings(&prod.lhs, &p.token, &ctx);
-        b.resize(prod.nvars, None);
+        let mut b = prod.bind(&p.token, &self.wm);
         let key = self.next_inst;
         self.next_inst += 1;
         if p.level > 1 {

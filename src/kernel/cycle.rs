@@ -531,8 +531,7 @@ impl Agent {
         let Some(prod) = self.prods[self.by_rule[&p.rule]].as_ref() else {
             return false;
         };
-        let ctx = crate::rete::Ctx::new(&self.wm, &self.syms);
-        let b = crate::rete::bindings(&prod.lhs, &p.token, &ctx);
+        let b = prod.bind(&p.token, &self.wm);
         for a in &prod.actions {
             if let super::production::Action::Make {
                 id: super::production::RhsValue::Var(v),

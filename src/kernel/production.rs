@@ -145,6 +145,27 @@ pub struct Production {
     /// a variable attribute): without one, Soar 9.6's rule gives no o-support, and the
     /// kernel classifies a match without computing its bindings.
     pub may_test_operator: bool,
+    /// Where each variable a top-level positive pattern binds is read from: (pattern's
+    /// position in the token, field 0–2, variable), so a firing's bindings are a few
+    /// loads instead of a walk over every test.
+    pub binders: Box<[(u16, u8, Var)]>,
+}
+
+impl Production {
+    /// The variable bindings of a match `wmes` (the token, in rule order), sized for the
+    /// right-hand side's variables too.
+    pub fn bind(
+        &self,
+        wmes: &[crate::wm::WmeId],
+        wm: &crate::wm::WorkingMemory,
+    ) -> Vec<Option<Symbol>> {
+        let mut b = vec![None; self.nvars.max(self.lhs.nvars as usize)];
+        for &(p, f, v) in self.binders.iter() {
+            let w = wm.wme(wmes[p as usize]);
+            b[v as usize] = Some([w.id, w.attr, w.value][f as usize]);
+        }
+        b
+    }
 }
 
 /// Why a production could not be loaded.
@@ -324,7 +345,18 @@ impl Production {
                     _ => true,
                 })
         });
+        let mut binders = Vec::new();
+        for (i, pat) in lhs.rule.positives().enumerate() {
+            for (f, tests) in pat.fields().into_iter().enumerate() {
+                for t in tests {
+                    if let crate::rete::cond::Test::Eq(crate::rete::cond::Operand::Var(v)) = t {
+                        binders.push((i as u16, f as u8, *v));
+                    }
+                }
+            }
+        }
         Ok(Production {
+            binders: binders.into_boxed_slice(),
             may_test_operator,
             name: p.name.clone(),
             ast: p.clone(),
