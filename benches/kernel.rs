@@ -1,6 +1,6 @@
-//! Kernel benchmarks: the counting agent (decision-cycle overhead) and, where
-//! ../shared/soar-agents is present, Towers of Hanoi and 100,000 decisions of wait.soar
-//! (the workloads of `kernel::bench::run`).
+//! Kernel benchmarks: the counting agent (decision-cycle overhead) and, where ../shared is
+//! present, Towers of Hanoi, 100,000 decisions of wait.soar, Arithmetic (`srand 3`) and Miss
+//! Manners 32 (the workloads of `kernel::bench::run`).
 
 use cognicell::kernel::bench::{load_agent, run_agent, run_counting, shared_dir};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -22,6 +22,19 @@ fn counting(c: &mut Criterion) {
             let wait = agents.join("soar-perf/wait.soar");
             g.bench_function("wait 100k decisions", |b| {
                 b.iter(|| black_box(run_agent(load_agent(&wait, &[]).unwrap(), 100_000)))
+            });
+            let arith = agents.join("soar-perf/arithmetic.soar");
+            g.bench_function("arithmetic srand 3", |b| {
+                b.iter(|| black_box(run_agent(load_agent(&arith, &["srand 3"]).unwrap(), 60_000)))
+            });
+            let manners = shared.join("bench/manners/manners32-idiomatic.soar");
+            let pre = [
+                "srand 3",
+                "decide indifferent-selection --epsilon-greedy",
+                "decide indifferent-selection --epsilon 0",
+            ];
+            g.bench_function("manners 32", |b| {
+                b.iter(|| black_box(run_agent(load_agent(&manners, &pre).unwrap(), 100_000)))
             });
         }
         None => eprintln!("skipped Soar agents: ../shared/soar-agents is absent"),
