@@ -6,7 +6,7 @@
 //! so the suite stays honest about what does not conform yet without hiding it.
 
 use crate::kernel::{Agent, StopReason};
-use crate::lang::load::{LoadOptions, load_file, load_str};
+use crate::lang::load::{LoadOptions, load_file};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -142,13 +142,9 @@ pub fn run_entry(dir: &Path, e: &Entry, run_known: bool) -> Row {
     let mut agent = Agent::new(1);
     agent.tracer.watch = 1;
     agent.tracer.capture();
-    for p in &e.pre {
-        let l = load_str("<pre>", p, &LoadOptions::default());
-        if l.has_errors() {
-            row.verdict = Verdict::Miss(format!("bad pre-command {p}"));
-            return row;
-        }
-        agent.load(&l);
+    if let Err(e) = agent.apply_pre_commands(&e.pre) {
+        row.verdict = Verdict::Miss(e);
+        return row;
     }
     let loaded = load_file(dir.join(&e.path), &LoadOptions::default());
     if loaded.has_errors() {

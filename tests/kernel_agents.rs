@@ -145,3 +145,14 @@ fn precomputed_bindings_equal_the_matchers() {
     }
     assert!(compared > 100, "only {compared} matches compared");
 }
+
+/// Pre-commands (`srand 3`, `chunk never`) apply; one that does not is an error naming it.
+#[test]
+fn pre_commands_apply_or_name_the_bad_one() {
+    let mut a = cognicell::kernel::Agent::new(1);
+    assert_eq!(a.apply_pre_commands(&["srand 3", "chunk never"]), Ok(()));
+    let e = a
+        .apply_pre_commands(&["srand 3", "no-such-command 1"])
+        .expect_err("an unknown command is refused");
+    assert!(e.contains("no-such-command 1"), "{e}");
+}

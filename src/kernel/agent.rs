@@ -11,7 +11,7 @@
 use super::exploration::Exploration;
 pub(super) use super::pending::Pending;
 use super::pending::PendingQueue;
-use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, non_context_values};
+use super::prefs::{ImpasseKind, InstId, PairValues, Pref, PrefId, SCAN, Slot, non_context_values};
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
 use crate::lang::ast;
@@ -421,13 +421,12 @@ impl Agent {
             self.id_level[i] = level;
             // A reused table entry starts afresh (its `from` list keeps its storage).
             if let Some(o) = self.own.get_mut(i) {
-                o.links = 0;
-                o.from.clear();
-                o.from_below = false;
-                o.unknown = false;
-                o.held = 0;
-                o.collected = false;
-                o.pinned = false;
+                let mut from = std::mem::take(&mut o.from);
+                from.clear();
+                *o = super::ownership::Own {
+                    from,
+                    ..Default::default()
+                };
             }
         }
         s
@@ -1396,19 +1395,12 @@ impl Agent {
                 .iter()
                 .map(|p| (self.pref(*p).value, *p))
                 .collect();
-            // Most slots hold one value: scans, not sets, below a handful.
-            const SCAN: usize = 8;
-            let wanted_set: Option<FxSet<Symbol>> =
-                (wanted.len() > SCAN).then(|| wanted.iter().map(|(v, _)| *v).collect());
-            let is_wanted = |v: Symbol| match &wanted_set {
-                Some(set) => set.contains(&v),
-                None => wanted.iter().any(|(x, _)| *x == v),
-            };
+            let wanted_index = PairValues::of(&wanted);
             let existing = std::mem::take(&mut self.slots[s].wmes);
             let mut kept = Vec::with_capacity(existing.len().max(wanted.len()));
             let mut gone = Vec::new();
             for (v, w) in existing {
-                if is_wanted(v) {
+                if wanted_index.contains(&wanted, v) {
                     kept.push((v, w));
                 } else {
                     gone.push(w);
@@ -1418,16 +1410,11 @@ impl Agent {
                 self.gds_check_removal(w);
                 self.wm_remove(w);
             }
-            let have: Option<FxSet<Symbol>> =
-                (kept.len() > SCAN).then(|| kept.iter().map(|(v, _)| *v).collect());
+            let have = PairValues::of(&kept);
             let (id, attr) = (self.slots[s].id, self.slots[s].attr);
             let mut added: Vec<(Symbol, WmeId)> = Vec::new();
             for (v, cand) in wanted {
-                let had = match &have {
-                    Some(set) => set.contains(&v),
-                    None => kept.iter().any(|(x, _)| *x == v),
-                };
-                if !had {
+                if !have.contains(&kept, v) {
                     let w = self.wm_add(id, attr, v, false);
                     added.push((v, w));
                     // An o-supported WME made in a substate: its goal dependency set.
@@ -1456,7 +1443,6 @@ impl Agent {
     pub(super) fn sync_acceptable_wmes(&mut self, s: usize) {
         // A state can have hundreds of proposed operators (Manners): sets above a
         // handful, scans below.
-        const SCAN: usize = 8;
         let mut wanted: Vec<Symbol> = Vec::new();
         let mut wanted_set: FxSet<Symbol> = FxSet::default();
         let n = self.slots[s].of(PrefType::Require).len()
@@ -1492,15 +1478,10 @@ impl Agent {
                 gone.push((v, w));
             }
         }
-        let have: Option<FxSet<Symbol>> =
-            (kept.len() > SCAN).then(|| kept.iter().map(|(v, _)| *v).collect());
-        let had = |v: &Symbol, kept: &[(Symbol, WmeId)]| match &have {
-            Some(set) => set.contains(v),
-            None => kept.iter().any(|(x, _)| x == v),
-        };
+        let have = PairValues::of(&kept);
         let mut added = Vec::new();
         for v in &wanted {
-            if !had(v, &kept) {
+            if !have.contains(&kept, *v) {
                 added.push(*v);
             }
         }

@@ -4,7 +4,7 @@
 //! shared folder), Soar's own agents run as `../shared/bench/README.md` says.
 
 use super::{Agent, StopReason};
-use crate::lang::load::{LoadOptions, load_file, load_str};
+use crate::lang::load::{LoadOptions, load_file};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -43,13 +43,7 @@ pub fn shared_dir() -> Option<PathBuf> {
 pub fn load_agent(path: &Path, pre: &[&str]) -> Result<Agent, String> {
     let mut a = Agent::new(1);
     a.tracer.watch = 0;
-    for p in pre {
-        let l = load_str("<pre>", p, &LoadOptions::default());
-        let (_, problems) = a.load(&l);
-        if l.has_errors() || !problems.is_empty() {
-            return Err(format!("cannot apply `{p}`"));
-        }
-    }
+    a.apply_pre_commands(pre)?;
     let loaded = load_file(path, &LoadOptions::default());
     if loaded.has_errors() {
         return Err(format!("{} does not load", path.display()));

@@ -65,6 +65,20 @@ impl Agent {
         diags
     }
 
+    /// Apply commands given before an agent is loaded (`srand 3`, `chunk never`), as the
+    /// conformance runner and the benchmarks do; the first one that does not apply is an
+    /// error naming it and what was wrong.
+    pub fn apply_pre_commands<S: AsRef<str>>(&mut self, pre: &[S]) -> Result<(), String> {
+        for p in pre {
+            let p = p.as_ref();
+            let diags = self.load_text(p);
+            if let Some(d) = diags.iter().find(|d| d.is_error()) {
+                return Err(format!("bad pre-command `{p}`: {}", d.message));
+            }
+        }
+        Ok(())
+    }
+
     /// Apply one directive.
     pub fn apply_directive(
         &mut self,

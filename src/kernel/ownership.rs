@@ -50,6 +50,11 @@ impl Agent {
         Some(&mut self.own[i])
     }
 
+    /// The ownership state of `s`, which the caller knows to be an identifier.
+    fn own_of(&mut self, s: Symbol) -> &mut Own {
+        self.own(s).expect("ownership is kept for identifiers only")
+    }
+
     /// A link `from -> to` appeared (a WME or a preference); `from` is `None` for a
     /// goal's special link.
     pub(super) fn link_added(&mut self, from: Option<Symbol>, to: Symbol) {
@@ -59,7 +64,7 @@ impl Agent {
         if from.is_some() && (self.syms.is_goal(to) || self.syms.is_impasse(to)) {
             return;
         }
-        let o = self.own(to).expect("id");
+        let o = self.own_of(to);
         o.links += 1;
         let Some(from) = from else { return };
         if let Symbol::Id(f) = from {
@@ -70,7 +75,7 @@ impl Agent {
             return;
         }
         if lt != 0 && lf > lt {
-            self.own(to).expect("id").from_below = true;
+            self.own_of(to).from_below = true;
             return;
         }
         self.promote(to, lf);
@@ -85,7 +90,7 @@ impl Agent {
             return;
         }
         let collecting = self.collecting;
-        let o = self.own(to).expect("id");
+        let o = self.own_of(to);
         let was = o.links;
         o.links = was.saturating_sub(1);
         let links = o.links;
@@ -109,7 +114,7 @@ impl Agent {
         {
             return;
         }
-        let o = self.own(to).expect("id");
+        let o = self.own_of(to);
         if !o.unknown {
             o.unknown = true;
             self.unknown_level.push(to);
@@ -199,7 +204,7 @@ impl Agent {
                 self.id_level.resize(i as usize + 1, 0);
             }
             self.id_level[i as usize] = level;
-            self.own(s).expect("id").from_below = true;
+            self.own_of(s).from_below = true;
             next.clear();
             self.links_of(s, &mut next);
             stack.extend(next.iter().copied());
@@ -304,8 +309,8 @@ impl Agent {
         // (1) No link left: certainly disconnected.
         let unknown = std::mem::take(&mut self.unknown_level);
         for s in unknown {
-            if self.own(s).expect("id").links == 0 {
-                self.own(s).expect("id").unknown = false;
+            if self.own_of(s).links == 0 {
+                self.own_of(s).unknown = false;
                 self.disconnected.push(s);
             } else {
                 self.unknown_level.push(s);
@@ -315,7 +320,7 @@ impl Agent {
         self.collecting = true;
         while let Some(s) = self.disconnected.pop() {
             // Off the unknown list too (step 3 skips entries no longer flagged).
-            self.own(s).expect("id").unknown = false;
+            self.own_of(s).unknown = false;
             self.collect_id(s);
         }
         self.collecting = false;
@@ -327,7 +332,7 @@ impl Agent {
             return;
         }
         for &r in &roots {
-            self.own(r).expect("id").unknown = false;
+            self.own_of(r).unknown = false;
         }
         let mut marked: Vec<Symbol> = Vec::new();
         let mut links = Vec::new();
@@ -341,7 +346,7 @@ impl Agent {
                 if self.syms.is_goal(s) || self.syms.is_impasse(s) || self.level_of(s) < start {
                     continue;
                 }
-                let o = self.own(s).expect("id");
+                let o = self.own_of(s);
                 if o.unknown {
                     continue;
                 }
@@ -396,7 +401,7 @@ impl Agent {
         let mut gone = Vec::new();
         for m in marked {
             let b = best[&m];
-            self.own(m).expect("id").unknown = false;
+            self.own_of(m).unknown = false;
             if b == u32::MAX {
                 gone.push(m);
             } else if let Symbol::Id(i) = m {

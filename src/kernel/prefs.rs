@@ -153,6 +153,28 @@ pub struct Semantics {
     pub stage: &'static str,
 }
 
+/// Below this many values a membership test scans; above it, it hashes.
+pub(super) const SCAN: usize = 8;
+
+/// Membership in a slot's `(value, _)` pairs (its WMEs, its wanted values): a scan for a
+/// few (most slots hold one value), a hash set for many (a state's proposed operators).
+pub(super) struct PairValues(Option<crate::rete::store::FxSet<Symbol>>);
+
+impl PairValues {
+    /// The index of `list`'s values.
+    pub(super) fn of<T>(list: &[(Symbol, T)]) -> PairValues {
+        PairValues((list.len() > SCAN).then(|| list.iter().map(|(v, _)| *v).collect()))
+    }
+
+    /// Whether `v` is among `list`'s values (`list` as given to [`PairValues::of`]).
+    pub(super) fn contains<T>(&self, list: &[(Symbol, T)], v: Symbol) -> bool {
+        match &self.0 {
+            Some(set) => set.contains(&v),
+            None => list.iter().any(|(x, _)| *x == v),
+        }
+    }
+}
+
 /// The values of one preference list, for membership tests: a scan for short lists, a
 /// hash set for long ones (Manners proposes hundreds of operators in one slot, and the
 /// semantics must stay linear in them).
@@ -162,11 +184,9 @@ enum Values<'a> {
 }
 
 impl<'a> Values<'a> {
-    const SCAN: usize = 8;
-
     /// The values of one list, or of two.
     fn of(a: &'a [PrefId], b: &'a [PrefId], prefs: &'a [Option<Pref>]) -> Values<'a> {
-        if a.len() + b.len() <= Self::SCAN {
+        if a.len() + b.len() <= SCAN {
             return Values::Scan([a, b], prefs);
         }
         Values::Set(
@@ -198,7 +218,7 @@ fn first_of_each(
 ) -> Vec<PrefId> {
     let p = |id: &PrefId| prefs[id.0 as usize].as_ref().expect("live preference");
     let mut out: Vec<PrefId> = Vec::with_capacity(list.len());
-    if list.len() <= Values::SCAN {
+    if list.len() <= SCAN {
         for a in list {
             let v = p(a).value;
             if !skip(v) && !out.iter().any(|c| p(c).value == v) {
