@@ -107,6 +107,26 @@ fn sd(v: &[f64]) -> Option<f64> {
         .then(|| (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt())
 }
 
+/// A Markdown table of series (rows) over the x values `xs` (columns headed `{x}={value}`),
+/// each cell the series' y at that x with `digits` decimals, then a blank line.
+fn series_table(md: &mut String, x: &str, xs: &[usize], series: &[Series], digits: usize) {
+    let _ = write!(md, "| series |");
+    for v in xs {
+        let _ = write!(md, " {x}={v} |");
+    }
+    let _ = writeln!(md);
+    let _ = writeln!(md, "|---|{}", "---:|".repeat(xs.len()));
+    for (name, points) in series {
+        let _ = write!(md, "| {name} |");
+        for v in xs {
+            let y = points.iter().find(|p| p.0 == *v as f64).map(|p| p.1);
+            let _ = write!(md, " {} |", fmt(y, digits));
+        }
+        let _ = writeln!(md);
+    }
+    let _ = writeln!(md);
+}
+
 fn fmt(v: Option<f64>, d: usize) -> String {
     v.map_or("–".into(), |x| format!("{x:.d$}"))
 }
@@ -530,21 +550,7 @@ pub fn report(dir: &Path, out: &Path, title: &str) -> Result<ReportOutput, Study
             v.dedup();
             v
         };
-        let _ = write!(md, "| series |");
-        for s in &sizes {
-            let _ = write!(md, " n={s} |");
-        }
-        let _ = writeln!(md);
-        let _ = writeln!(md, "|---|{}", "---:|".repeat(sizes.len()));
-        for (name, v) in &s6a {
-            let _ = write!(md, "| {name} |");
-            for s in &sizes {
-                let y = v.iter().find(|p| p.0 == *s as f64).map(|p| p.1);
-                let _ = write!(md, " {} |", fmt(y, 2));
-            }
-            let _ = writeln!(md);
-        }
-        let _ = writeln!(md);
+        series_table(&mut md, "n", &sizes, &s6a, 2);
         let over = |p: bool| {
             mean(
                 &refs
@@ -578,21 +584,7 @@ pub fn report(dir: &Path, out: &Path, title: &str) -> Result<ReportOutput, Study
             md,
             "At size {max_size}, by k (components fed at a time), ms per run:\n"
         );
-        let _ = write!(md, "| series |");
-        for k in &ks {
-            let _ = write!(md, " k={k} |");
-        }
-        let _ = writeln!(md);
-        let _ = writeln!(md, "|---|{}", "---:|".repeat(ks.len()));
-        for (name, v) in &s6b {
-            let _ = write!(md, "| {name} |");
-            for k in &ks {
-                let y = v.iter().find(|p| p.0 == *k as f64).map(|p| p.1);
-                let _ = write!(md, " {} |", fmt(y, 1));
-            }
-            let _ = writeln!(md);
-        }
-        let _ = writeln!(md);
+        series_table(&mut md, "k", &ks, &s6b, 1);
         let p = out.join("fig6-assembly-time.svg");
         svg(
             &p,
