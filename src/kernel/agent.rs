@@ -1391,6 +1391,9 @@ impl Agent {
                 continue;
             }
             self.slots[s].changed = false;
+            if self.decide_single_value_slot(s) {
+                continue;
+            }
             let wanted: Vec<(Symbol, PrefId)> = non_context_values(&self.slots[s], &self.prefs)
                 .iter()
                 .map(|p| (self.pref(*p).value, *p))
@@ -1438,6 +1441,36 @@ impl Agent {
             changed.clear();
             self.changed_slots = changed;
         }
+    }
+
+    /// The common non-context slot, decided without building value lists: at most one
+    /// acceptable preference, no reject, at most one WME (an operator's `^name`, a
+    /// counter's value). Does what the general path would and says whether it applied.
+    fn decide_single_value_slot(&mut self, s: usize) -> bool {
+        let slot = &self.slots[s];
+        let acceptable = slot.of(PrefType::Acceptable);
+        if acceptable.len() > 1 || !slot.of(PrefType::Reject).is_empty() || slot.wmes.len() > 1 {
+            return false;
+        }
+        let wanted = acceptable.first().map(|p| (self.pref(*p).value, *p));
+        let have = slot.wmes.first().copied();
+        if let (Some((v, _)), Some((h, _))) = (wanted, have)
+            && v == h
+        {
+            return true;
+        }
+        if let Some((_, w)) = have {
+            self.slots[s].wmes.clear();
+            self.gds_check_removal(w);
+            self.wm_remove(w);
+        }
+        if let Some((v, cand)) = wanted {
+            let (id, attr) = (self.slots[s].id, self.slots[s].attr);
+            let w = self.wm_add(id, attr, v, false);
+            self.gds_for_new_wme(s, cand);
+            self.slots[s].wmes.push((v, w));
+        }
+        true
     }
 
     pub(super) fn sync_acceptable_wmes(&mut self, s: usize) {
