@@ -450,3 +450,182 @@ proptest! {
         prop_assert_eq!(h.rete.stats().alpha_memories, 0, "alpha memories left after excising all");
     }
 }
+
+/// One phase of working-memory changes as the kernel makes it: additions, then removals
+/// of WMEs that were live before the phase (by index among them, modulo their number).
+#[derive(Clone, Debug)]
+struct Phase {
+    adds: Vec<Op>,
+    removes: Vec<usize>,
+}
+
+fn phase_strategy() -> impl Strategy<Value = Phase> {
+    (
+        prop::collection::vec(add_strategy(), 0..5),
+        prop::collection::vec(0usize..64, 0..4),
+    )
+        .prop_map(|(adds, removes)| Phase { adds, removes })
+}
+
+/// The same rules and phases run twice, once telling the RETE what each phase will
+/// remove ([`Matcher::will_remove`]) and once not.
+struct AnnounceRun {
+    u: Universe,
+    wm: WorkingMemory,
+    live: Vec<WmeId>,
+    plain: Rete,
+    told: Rete,
+    rules: Vec<RuleId>,
+}
+
+impl AnnounceRun {
+    fn add(&mut self, op: &Op) -> (Vec<MatchChange>, Vec<MatchChange>) {
+        let Op::Add(i, a, v, acc) = op else {
+            unreachable!("phases only add")
+        };
+        let attr = if *a == 24 {
+            self.u.ids[3]
+        } else {
+            self.u.attrs[*a % 3]
+        };
+        let w = self.wm.add(self.u.ids[*i], attr, self.u.values[*v], *acc);
+        self.live.push(w);
+        let ctx = Ctx::new(&self.wm, &self.u.syms);
+        self.plain.add_wme(w, &ctx);
+        self.told.add_wme(w, &ctx);
+        self.take()
+    }
+
+    fn take(&mut self) -> (Vec<MatchChange>, Vec<MatchChange>) {
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        self.plain.take_changes(&mut a);
+        self.told.take_changes(&mut b);
+        (a, b)
+    }
+
+    /// Run one phase. The told run's changes must be the plain run's less some matches
+    /// through a removed WME that the phase made and then took back: each left-out
+    /// assertion is of such a match, and its retraction is left out with it.
+    fn phase(&mut self, p: &Phase) -> Result<(), TestCaseError> {
+        let mut gone: Vec<WmeId> = Vec::new();
+        for &k in &p.removes {
+            if self.live.is_empty() {
+                break;
+            }
+            let w = self.live[k % self.live.len()];
+            if !gone.contains(&w) {
+                gone.push(w);
+            }
+        }
+        for &w in &gone {
+            self.told.will_remove(w);
+        }
+        let mut left_out: BTreeSet<(RuleId, Token)> = BTreeSet::new();
+        for op in &p.adds {
+            let (plain, told) = self.add(op);
+            less_left_out(&plain, &told, &gone, &mut left_out)?;
+        }
+        for &w in &gone {
+            self.live.retain(|x| *x != w);
+            let ctx = Ctx::new(&self.wm, &self.u.syms);
+            self.plain.remove_wme(w, &ctx);
+            self.told.remove_wme(w, &ctx);
+            self.wm.remove(w);
+            let (plain, told) = self.take();
+            less_left_out(&plain, &told, &gone, &mut left_out)?;
+        }
+        prop_assert!(
+            left_out.is_empty(),
+            "left out, never retracted: {:?}",
+            left_out
+        );
+        let ctx = Ctx::new(&self.wm, &self.u.syms);
+        if let Err(e) = self.told.check_invariants(&ctx) {
+            return Err(TestCaseError::fail(format!("invariant broken: {e}")));
+        }
+        for &r in &self.rules {
+            let (mut x, mut y) = (self.plain.match_set(r), self.told.match_set(r));
+            x.sort();
+            y.sort();
+            prop_assert_eq!(&x, &y, "match sets differ for {:?}", r);
+        }
+        Ok(())
+    }
+}
+
+/// Check that one call's `told` changes are its `plain` ones less left-out matches (see
+/// [`AnnounceRun::phase`]), recording the assertions left out.
+fn less_left_out(
+    plain: &[MatchChange],
+    told: &[MatchChange],
+    gone: &[WmeId],
+    left_out: &mut BTreeSet<(RuleId, Token)>,
+) -> Result<(), TestCaseError> {
+    let mut j = 0;
+    for c in plain {
+        if told.get(j) == Some(c) {
+            j += 1;
+            continue;
+        }
+        match c {
+            MatchChange::Assert { rule, token } if token.wmes.iter().any(|w| gone.contains(w)) => {
+                left_out.insert((*rule, token.clone()));
+            }
+            MatchChange::Retract { rule, token } if left_out.remove(&(*rule, token.clone())) => {}
+            _ => {
+                return Err(TestCaseError::fail(format!(
+                    "the told run left out {c:?}\n plain: {plain:?}\n told: {told:?}"
+                )));
+            }
+        }
+    }
+    prop_assert_eq!(
+        j,
+        told.len(),
+        "the told run reported more: {:?} vs {:?}",
+        told,
+        plain
+    );
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases() / 4, max_shrink_iters: 20_000, ..ProptestConfig::default() })]
+
+    /// Announcing a phase's removals (Soar adds a phase's WMEs before it removes the
+    /// phase's removals) changes nothing the kernel can see: the RETE only leaves out
+    /// matches through the removed WMEs that the phase would make and take back, in the
+    /// same order otherwise, conjunctive negations included.
+    #[test]
+    fn announced_removals_leave_out_only_matches_taken_back(
+        initial in prop::collection::vec(add_strategy(), 0..14),
+        rules in prop::collection::vec(rule_strategy(), 1..4),
+        phases in prop::collection::vec(phase_strategy(), 1..12),
+    ) {
+        let mut run = AnnounceRun {
+            u: universe(),
+            wm: WorkingMemory::new(),
+            live: Vec::new(),
+            plain: Rete::new(),
+            told: Rete::new(),
+            rules: Vec::new(),
+        };
+        for op in &initial {
+            let (a, b) = run.add(op);
+            prop_assert_eq!(a, b);
+        }
+        for (n, cs) in rules.iter().enumerate() {
+            let rule = make_rule(&run.u, &format!("r{n}"), cs);
+            let ctx = Ctx::new(&run.wm, &run.u.syms);
+            let a = run.plain.add_rule(rule.clone(), &ctx);
+            let b = run.told.add_rule(rule, &ctx);
+            prop_assert_eq!(a, b);
+            run.rules.push(a);
+            let (x, y) = run.take();
+            prop_assert_eq!(x, y);
+        }
+        for p in &phases {
+            run.phase(p)?;
+        }
+    }
+}

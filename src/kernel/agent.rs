@@ -10,7 +10,7 @@
 
 use super::exploration::Exploration;
 pub(super) use super::pending::Pending;
-use super::pending::PendingQueue;
+use super::pending::{MatchKey, PendingQueue};
 use super::prefs::{ImpasseKind, InstId, PairValues, Pref, PrefId, SCAN, Slot, non_context_values};
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
@@ -129,7 +129,7 @@ pub(super) struct Inst {
     pub(super) token: Box<[WmeId]>,
     /// The token's timetags: unlike WME indices they are never reused, so they name
     /// the instantiation for as long as it lives.
-    pub(super) key: Box<[u64]>,
+    pub(super) key: MatchKey,
     pub(super) level: u32,
     pub(super) prefs: Vec<PrefId>,
     pub(super) o: bool,
@@ -192,10 +192,12 @@ pub struct Agent {
     pub(super) by_rule: FxMap<RuleId, usize>,
     pub(super) by_name: FxMap<String, usize>,
     pub(super) insts: FxMap<u64, Inst>,
-    pub(super) inst_by_token: FxMap<(RuleId, Box<[u64]>), u64>,
+    pub(super) inst_by_token: FxMap<(RuleId, MatchKey), u64>,
     pub(super) next_inst: u64,
     pub(super) pending: PendingQueue,
     pub(super) retractions: Vec<(u64, u32)>,
+    /// Storage reused by each pass over `retractions`.
+    pub(super) retraction_scratch: Vec<u64>,
     pub(super) prefs: Vec<Option<Pref>>,
     pub(super) free_prefs: Vec<u32>,
     pub(super) slots: Vec<Slot>,
@@ -284,6 +286,7 @@ impl Agent {
             next_inst: 1,
             pending: PendingQueue::default(),
             retractions: Vec::new(),
+            retraction_scratch: Vec::new(),
             prefs: Vec::new(),
             free_prefs: Vec::new(),
             slots: Vec::new(),
@@ -581,6 +584,11 @@ impl Agent {
     /// Apply buffered WME changes to the matcher (Soar's `do_buffered_wm_changes`).
     pub(super) fn flush_wm(&mut self) {
         while !self.add_buffer.is_empty() || !self.remove_buffer.is_empty() {
+            // Soar's order: this round's additions, then its removals. Told what will go,
+            // the matcher need not build the matches the removals would take back.
+            for &w in &self.remove_buffer {
+                self.matcher.will_remove(w);
+            }
             let adds = std::mem::take(&mut self.add_buffer);
             for w in adds.into_iter().rev() {
                 self.set_buffered(w, 0);
@@ -850,7 +858,7 @@ impl Agent {
     }
 
     /// The timetags of a token's WMEs (all live while the token is reported).
-    fn timetags(&self, wmes: &[WmeId]) -> Box<[u64]> {
+    fn timetags(&self, wmes: &[WmeId]) -> MatchKey {
         wmes.iter().map(|w| self.wm.wme(*w).timetag).collect()
     }
 
@@ -1158,7 +1166,7 @@ impl Agent {
             return;
         };
         if inst.prod != super::results::JUSTIFICATION {
-            self.inst_by_token.remove(&(inst.rule, inst.key.clone()));
+            self.inst_by_token.remove(&(inst.rule, inst.key));
         }
         // Soar traces a retraction only when it takes an i-supported preference away.
         let retracts_some = inst.prefs.iter().any(|pid| {

@@ -515,14 +515,26 @@ impl Agent {
             }
         }
         // Retractions at the highest active goal, then those whose goal is gone.
-        let mut i = self.retractions.len();
-        while i > 0 {
-            i -= 1;
-            if self.retractions[i].1 == highest_level || self.retractions[i].1 == 0 {
-                let (k, _) = self.retractions.remove(i);
-                self.retract_instantiation(k);
+        self.retract_where(|level| level == highest_level || level == 0);
+    }
+
+    /// Retract the queued instantiations whose retraction level passes `due`, newest
+    /// first (Soar's order), keeping the others queued in their order. One pass: a
+    /// phase can retract hundreds (Manners' proposals when the context changes).
+    fn retract_where(&mut self, due: impl Fn(u32) -> bool) {
+        let mut now = std::mem::take(&mut self.retraction_scratch);
+        now.clear();
+        self.retractions.retain(|&(k, level)| {
+            let go = due(level);
+            if go {
+                now.push(k);
             }
+            !go
+        });
+        for &k in now.iter().rev() {
+            self.retract_instantiation(k);
         }
+        self.retraction_scratch = now;
     }
 
     /// The new waterfall: below the highest active goal, an instantiation fires only if
@@ -572,14 +584,7 @@ impl Agent {
             let Some(active) = self.highest_active(0, apply) else {
                 // Only retractions whose goal is gone: an elaboration cycle of their own
                 // (Soar's nil-goal retractions, "active level 0").
-                let mut i = self.retractions.len();
-                while i > 0 {
-                    i -= 1;
-                    if self.retractions[i].1 == 0 {
-                        let (k, _) = self.retractions.remove(i);
-                        self.retract_instantiation(k);
-                    }
-                }
+                self.retract_where(|level| level == 0);
                 self.working_memory_phase();
                 self.stats.elaboration_cycles += 1;
                 self.e_cycles_this_phase += 1;

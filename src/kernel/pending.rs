@@ -18,7 +18,7 @@ pub(super) struct Pending {
     pub(super) rule: RuleId,
     pub(super) token: Box<[WmeId]>,
     /// The token's timetags, which name the instantiation it becomes.
-    pub(super) key: Box<[u64]>,
+    pub(super) key: MatchKey,
     pub(super) level: u32,
     pub(super) o: bool,
 }
@@ -139,6 +139,10 @@ impl PendingQueue {
 }
 
 /// A hash of a match: its rule and its WMEs' timetags.
+/// A match's timetags, shared by its pending entry, its instantiation and the index
+/// from matches to instantiations (a count bump where a copy would allocate).
+pub(super) type MatchKey = std::rc::Rc<[u64]>;
+
 pub(super) fn match_hash(rule: RuleId, key: &[u64]) -> u64 {
     use std::hash::{BuildHasher, BuildHasherDefault};
     BuildHasherDefault::<crate::rete::store::FxHasher>::default().hash_one((rule, key))

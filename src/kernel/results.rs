@@ -518,7 +518,7 @@ impl Agent {
             }
         }
         let token: Box<[WmeId]> = grounds.iter().map(|c| c.wme).collect();
-        let tts: Box<[u64]> = grounds.iter().map(|c| c.timetag).collect();
+        let tts: super::pending::MatchKey = grounds.iter().map(|c| c.timetag).collect();
         self.insert_record(
             jkey,
             Record {

@@ -152,6 +152,8 @@ pub(crate) struct Node {
     pub refs: u32,
     /// Tokens made at it so far (its left activations).
     pub made: u64,
+    /// Whether it is inside a conjunctive negation's subnetwork.
+    pub in_subnetwork: bool,
 }
 
 impl Node {

@@ -279,6 +279,7 @@ impl Rete {
             Kind::Join(spec)
         };
         let n = self.new_node(b, kind, parent, depth, !entry);
+        self.nodes[n].in_subnetwork = nest > 0;
         if shareable {
             self.share.insert(key, n);
         }
@@ -325,6 +326,7 @@ impl Rete {
             linked: false,
             refs: 1,
             made: 0,
+            in_subnetwork: false,
         });
         if child && parent != NONE {
             self.nodes[parent].children.push(n);

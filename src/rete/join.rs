@@ -9,6 +9,7 @@ use super::alpha::{Key, fields, masked};
 use super::beta::Kind;
 use super::network::Rete;
 use super::store::NONE;
+use super::token::DOOMED;
 use crate::wm::{Symbol, WmeId};
 
 impl Rete {
@@ -44,17 +45,24 @@ impl Rete {
     }
 
     /// A token arrives at join `node`: store it, then join it with the matching WMEs.
+    /// WMEs announced for removal are passed over outside conjunctive negations: every
+    /// match through them would be retracted in the same phase (see
+    /// [`crate::rete::Matcher::will_remove`]). Inside a subnetwork such a match would
+    /// block its owner meanwhile, which Soar's order makes visible, so it is built.
     pub(crate) fn join_left(&mut self, node: u32, t: u32, cx: &Ctx) {
         let key = self.left_key(node, t, cx.wm);
         self.mem_insert(node, t, &key);
         let Some(b) = self.right_bucket(node, &key) else {
             return;
         };
+        let skip_doomed = !self.nodes[node].in_subnetwork;
         let mut e = self.alpha.buckets[b].head;
         while e != NONE {
             let next = self.alpha.entries[e].next;
             let w = self.alpha.entries[e].wme;
-            if self.join_tests(node, t, &fields(cx.wm.wme(WmeId(w))), cx) {
+            if !(skip_doomed && self.doomed[w as usize])
+                && self.join_tests(node, t, &fields(cx.wm.wme(WmeId(w))), cx)
+            {
                 self.emit_children(node, t, w, cx);
             }
             e = next;
@@ -62,15 +70,21 @@ impl Rete {
     }
 
     /// WME `w` (fields `f`) arrives at join `node`: join it with the matching tokens that
-    /// were there before this call.
+    /// were there before this call, except (outside subnetworks, as in
+    /// [`Rete::join_left`]) those that will go with a WME announced for removal.
     pub(crate) fn join_right(&mut self, node: u32, w: u32, f: &[Symbol; 3], cx: &Ctx) {
         let Some(b) = self.left_bucket(node, f) else {
             return;
         };
+        let skip_doomed = !self.nodes[node].in_subnetwork;
         let mut t = self.buckets[b].head;
         while t != NONE {
             let next = self.toks.pool[t].mem_next;
-            if self.toks.pool[t].epoch != self.epoch && self.join_tests(node, t, f, cx) {
+            let epoch = self.toks.pool[t].epoch;
+            if epoch != self.epoch
+                && !(skip_doomed && epoch == DOOMED)
+                && self.join_tests(node, t, f, cx)
+            {
                 self.emit_children(node, t, w, cx);
             }
             t = next;

@@ -101,6 +101,12 @@ pub trait Matcher {
     fn add_wme(&mut self, w: WmeId, ctx: &Ctx);
     /// A WME is about to be removed from working memory (it is still there).
     fn remove_wme(&mut self, w: WmeId, ctx: &Ctx);
+    /// Working memory will remove `w` after the additions now being made (Soar adds a
+    /// phase's new WMEs before it removes the phase's removals). A matcher may skip the
+    /// partial matches through `w` that those additions would build and the removal
+    /// would take straight back, so long as what it reports is the same net of such
+    /// assert-then-retract pairs. The mark ends when `w` is removed.
+    fn will_remove(&mut self, _w: WmeId) {}
     /// Move the pending changes to `out`.
     fn take_changes(&mut self, out: &mut Vec<MatchChange>);
     /// The current match set of a rule (for inspection and tests), in no particular order.

@@ -49,7 +49,7 @@ use super::build::ShareKey;
 use super::cond::Rule;
 use super::stats::Counters;
 use super::store::{FxMap, NONE, Pool, Slots};
-use super::token::Tokens;
+use super::token::{DOOMED, Tokens};
 use super::{Ctx, MatchChange, Matcher, RuleId, Token};
 use crate::wm::WmeId;
 
@@ -82,6 +82,8 @@ pub struct Rete {
     pub(crate) share: FxMap<ShareKey, u32>,
     /// Which WMEs (by arena index) the network holds.
     pub(crate) known: Vec<bool>,
+    /// Per WME (by arena index): announced for removal ([`Matcher::will_remove`]).
+    pub(crate) doomed: Vec<bool>,
     pub(crate) changes: Vec<MatchChange>,
     /// Start of the changes of the current call (normalised when it ends).
     pub(crate) mark: usize,
@@ -113,6 +115,7 @@ impl Rete {
             prods: Vec::new(),
             share: FxMap::default(),
             known: Vec::new(),
+            doomed: Vec::new(),
             changes: Vec::new(),
             mark: 0,
             epoch: 1,
@@ -143,7 +146,7 @@ impl Rete {
     /// Start a call: a new epoch for the tokens it makes.
     pub(crate) fn begin(&mut self) {
         self.epoch = self.epoch.wrapping_add(1);
-        if self.epoch == 0 {
+        if self.epoch == 0 || self.epoch == DOOMED {
             // After 2^32 calls: old epochs could be mistaken for the current one.
             for i in 0..self.toks.pool.capacity() as u32 {
                 self.toks.pool[i].epoch = 0;
@@ -192,6 +195,7 @@ impl Rete {
         let i = w.0 as usize;
         if self.known.len() <= i {
             self.known.resize(i + 1, false);
+            self.doomed.resize(i + 1, false);
             self.toks.by_wme.resize(i + 1, NONE);
         }
         if self.known[i] {
@@ -246,6 +250,7 @@ impl Rete {
             }
         }
         self.known[i] = false;
+        self.doomed[i] = false;
         self.scratch_amems = amems;
         self.scratch_succ = succ;
         self.finish_call();
@@ -272,6 +277,33 @@ impl Matcher for Rete {
 
     fn remove_wme(&mut self, w: WmeId, ctx: &Ctx) {
         self.wme_removed(w, ctx);
+    }
+
+    fn will_remove(&mut self, w: WmeId) {
+        let i = w.0 as usize;
+        if !self.known.get(i).copied().unwrap_or(false) || self.doomed[i] {
+            return;
+        }
+        self.doomed[i] = true;
+        // Its tokens and everything built on them will go with it: mark them, so that
+        // a new WME joining one of them does not build on it.
+        let mut stack = std::mem::take(&mut self.scratch_succ);
+        stack.clear();
+        let mut t = self.toks.by_wme[i];
+        while t != NONE {
+            stack.push(t);
+            t = self.toks.pool[t].wme_next;
+        }
+        while let Some(t) = stack.pop() {
+            let tok = &mut self.toks.pool[t];
+            tok.epoch = DOOMED;
+            let mut c = tok.first_child;
+            while c != NONE {
+                stack.push(c);
+                c = self.toks.pool[c].next_sib;
+            }
+        }
+        self.scratch_succ = stack;
     }
 
     fn take_changes(&mut self, out: &mut Vec<MatchChange>) {

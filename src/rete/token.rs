@@ -13,6 +13,9 @@ use super::store::{NONE, Pool};
 /// results going away must not re-activate it.
 pub(crate) const DYING: u32 = u32::MAX;
 
+/// The epoch of a token that will go with a WME announced for removal (no call has it).
+pub(crate) const DOOMED: u32 = u32::MAX;
+
 /// One token.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Tok {
@@ -43,6 +46,7 @@ pub(crate) struct Tok {
     pub count: u32,
     /// The call (WME addition, removal, ...) that made it: a right activation skips
     /// tokens made by the same call, which already saw the WME from the left.
+    /// [`DOOMED`] once a WME it is built on is announced for removal.
     pub epoch: u32,
 }
 
