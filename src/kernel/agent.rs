@@ -198,6 +198,8 @@ pub struct Agent {
     pub(super) retractions: Vec<(u64, u32)>,
     /// Storage reused by each pass over `retractions`.
     pub(super) retraction_scratch: Vec<u64>,
+    /// Storage reused by each preference phase for the instantiations it fires.
+    pub(super) fired_scratch: Vec<u64>,
     pub(super) prefs: Vec<Option<Pref>>,
     pub(super) free_prefs: Vec<u32>,
     pub(super) slots: Vec<Slot>,
@@ -287,6 +289,7 @@ impl Agent {
             pending: PendingQueue::default(),
             retractions: Vec::new(),
             retraction_scratch: Vec::new(),
+            fired_scratch: Vec::new(),
             prefs: Vec::new(),
             free_prefs: Vec::new(),
             slots: Vec::new(),
@@ -991,7 +994,7 @@ impl Agent {
             self.make_record(key, &p.token, p.level, negs);
         }
         let mut out = String::new();
-        let mut made = Vec::new();
+        let mut made = Vec::with_capacity(prod.actions.len());
         for a in &prod.actions {
             match a {
                 Action::Make {

@@ -480,7 +480,8 @@ impl Agent {
         loop {
             let change_level = next_change_level;
             let level = self.goals[g].level;
-            let mut fired = Vec::new();
+            let mut fired = std::mem::take(&mut self.fired_scratch);
+            fired.clear();
             let mut any = false;
             let mut i = if self.pending.waiting(level, pe) {
                 self.pending.end()
@@ -506,6 +507,7 @@ impl Agent {
                 next_change_level = level;
             }
             self.assert_new_preferences(&fired);
+            self.fired_scratch = fired;
             if g + 1 >= self.goals.len() {
                 break;
             }

@@ -211,7 +211,7 @@ pub(crate) struct AlphaNet {
     pub wme_entries: Vec<u32>,
     dispatch: FxMap<BucketKey, Vec<u32>>,
     /// Hashed index buckets emptied by WME removals but kept for their key's return;
-    /// swept when they outnumber the rest.
+    /// swept when they outnumber the rest four to one.
     empty: usize,
     mask_users: [u32; 8],
     used_masks: Vec<u8>,
@@ -260,7 +260,7 @@ impl AlphaNet {
             self.unlink_entry(e, wme, true);
             e = next;
         }
-        if self.empty >= 1024 && self.empty * 2 >= self.buckets.live() {
+        if self.empty >= 1024 && self.empty >= 4 * (self.buckets.live() - self.empty) {
             let buckets = &mut self.buckets;
             self.map.retain(|b| {
                 let keep = buckets[b].len > 0;

@@ -301,10 +301,13 @@ impl Rete {
         }
     }
 
-    /// Drop every empty bucket once they outnumber the others (memory stays bounded by
+    /// Drop every empty bucket once they outnumber the others four to one (a key that comes
+    /// back each phase, as Manners' seatings do, keeps its bucket; memory stays bounded by
     /// the live tokens' keys, not by every key ever seen).
     pub(crate) fn sweep_buckets_if_many(&mut self) {
-        if self.empty_buckets < 1024 || self.empty_buckets * 2 < self.buckets.live() {
+        if self.empty_buckets < 1024
+            || self.empty_buckets < 4 * (self.buckets.live() - self.empty_buckets)
+        {
             return;
         }
         let nodes: Vec<u32> = self.nodes.iter().map(|(i, _)| i).collect();

@@ -76,7 +76,7 @@ pub struct Rete {
     /// (node, key) → bucket of the node's memory, for hashed memories.
     pub(crate) left: BucketMap,
     /// Hashed memory buckets that are empty but kept (a key usually comes back soon: the
-    /// next operator's `^name`); swept when they outnumber the rest.
+    /// next operator's `^name`); swept when they outnumber the rest four to one.
     pub(crate) empty_buckets: usize,
     pub(crate) prods: Vec<Option<Prod>>,
     pub(crate) share: FxMap<ShareKey, u32>,
