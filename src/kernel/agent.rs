@@ -1053,6 +1053,7 @@ impl Agent {
                                 level,
                                 production: prod_idx,
                                 in_tm: false,
+                                slot: u32::MAX,
                                 origin: (p.level > 1).then_some(key),
                             });
                             made.push(pid);
@@ -1282,7 +1283,9 @@ impl Agent {
             .position(|q| self.pref(*q).level >= p.level)
             .unwrap_or(list.len());
         self.slots[s].lists[p.ty.index()].insert(pos, pid);
-        self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = true;
+        let q = self.prefs[pid.0 as usize].as_mut().expect("live");
+        q.in_tm = true;
+        q.slot = s as u32;
         self.mark_changed(s);
         self.link_added(Some(p.id), p.value);
         if let Some(r) = p.referent {
@@ -1309,13 +1312,13 @@ impl Agent {
 
     pub(super) fn remove_pref_from_tm(&mut self, pid: PrefId) {
         let p = self.pref(pid).clone();
-        if let Some(&s) = self.slot_index.get(&(p.id, p.attr)) {
-            let list = &mut self.slots[s].lists[p.ty.index()];
-            if let Some(i) = find_from_both_ends(list, pid) {
-                list.remove(i);
-            }
-            self.mark_changed(s);
+        let s = p.slot as usize;
+        debug_assert!(self.slots[s].id == p.id && self.slots[s].attr == p.attr);
+        let list = &mut self.slots[s].lists[p.ty.index()];
+        if let Some(i) = find_from_both_ends(list, pid) {
+            list.remove(i);
         }
+        self.mark_changed(s);
         self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = false;
         self.link_removed(Some(p.id), p.value);
         if let Some(r) = p.referent {

@@ -39,6 +39,10 @@ pub struct Pref {
     pub production: usize,
     /// Whether it is in preference memory.
     pub in_tm: bool,
+    /// While in preference memory, the index of its slot (which lives at least as long:
+    /// a slot is released only when empty), so that a retraction finds its list without
+    /// a hash probe.
+    pub slot: u32,
     /// The record of the substate instantiation (or justification) that made it, for
     /// backtracing; it outlives the instantiation's retraction (see `results.rs`).
     pub origin: Option<u64>,

@@ -536,6 +536,7 @@ impl Agent {
                 origin: Some(jkey),
                 level: jlevel,
                 in_tm: false,
+                slot: u32::MAX,
                 ..p
             });
             self.records.get_mut(&jkey).expect("record").refs += 1;
