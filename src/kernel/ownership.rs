@@ -286,8 +286,8 @@ impl Agent {
 
     /// Records name identifiers: count them, so that a collected identifier's entry is
     /// reused only after the last record naming it is gone.
-    pub(super) fn hold_ids(&mut self, ids: &[Symbol], hold: bool) {
-        for &s in ids {
+    pub(super) fn hold_ids(&mut self, ids: impl IntoIterator<Item = Symbol>, hold: bool) {
+        for s in ids {
             let Some(o) = self.own(s) else { continue };
             if hold {
                 o.held += 1;

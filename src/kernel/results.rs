@@ -76,33 +76,29 @@ pub(super) struct Record {
 }
 
 impl Record {
-    /// The identifiers it names (with repeats).
-    fn identifiers(&self) -> Vec<Symbol> {
-        let mut out = Vec::new();
-        for c in self.conds.iter() {
-            out.extend([c.id, c.attr, c.value].into_iter().filter(|s| s.is_id()));
-        }
-        for n in self.negs.iter() {
-            if n.id.is_id() {
-                out.push(n.id);
-            }
-            for t in n
+    /// The identifiers it names (with repeats), without collecting them: a record is
+    /// walked once when kept and once when let go.
+    fn identifiers(&self) -> impl Iterator<Item = Symbol> + '_ {
+        let in_conds = self.conds.iter().flat_map(|c| [c.id, c.attr, c.value]);
+        let in_negs = self.negs.iter().flat_map(|n| {
+            let tests = n
                 .pattern
                 .id
                 .iter()
                 .chain(&n.pattern.attr)
-                .chain(&n.pattern.value)
-            {
-                match t {
-                    Test::Eq(Operand::Const(c)) | Test::Rel(_, Operand::Const(c)) if c.is_id() => {
-                        out.push(*c)
+                .chain(&n.pattern.value);
+            std::iter::once(n.id).chain(tests.flat_map(|t| {
+                let consts: &[Symbol] = match t {
+                    Test::Eq(Operand::Const(c)) | Test::Rel(_, Operand::Const(c)) => {
+                        std::slice::from_ref(c)
                     }
-                    Test::OneOf(cs) => out.extend(cs.iter().copied().filter(|c| c.is_id())),
-                    _ => {}
-                }
-            }
-        }
-        out
+                    Test::OneOf(cs) => cs,
+                    _ => &[],
+                };
+                consts.iter().copied()
+            }))
+        });
+        in_conds.chain(in_negs).filter(|s| s.is_id())
     }
 }
 
@@ -213,19 +209,16 @@ impl Agent {
 
     /// Keep a record; the identifiers it names keep their table entries while it lives.
     fn insert_record(&mut self, key: u64, r: Record) {
-        let ids = r.identifiers();
-        self.hold_ids(&ids, true);
+        self.hold_ids(r.identifiers(), true);
         if let Some(old) = self.records.insert(key, r) {
-            let ids = old.identifiers();
-            self.hold_ids(&ids, false);
+            self.hold_ids(old.identifiers(), false);
         }
     }
 
     /// Forget a record, letting go of the identifiers it names.
     fn remove_record(&mut self, key: u64) -> Option<Record> {
         let r = self.records.remove(&key)?;
-        let ids = r.identifiers();
-        self.hold_ids(&ids, false);
+        self.hold_ids(r.identifiers(), false);
         Some(r)
     }
 
