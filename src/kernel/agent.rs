@@ -15,7 +15,7 @@ use super::prefs::{ImpasseKind, InstId, PairValues, Pref, PrefId, SCAN, Slot, no
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
 use crate::lang::ast;
-use crate::rete::store::{FxMap, FxSet};
+use crate::rete::store::FxMap;
 use crate::rete::{Ctx, MatchChange, Matcher, RuleId, Token};
 use crate::trace::{Event, Tracer};
 use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
@@ -200,6 +200,8 @@ pub struct Agent {
     pub(super) retraction_scratch: Vec<u64>,
     /// Storage reused by each preference phase for the instantiations it fires.
     pub(super) fired_scratch: Vec<u64>,
+    /// Marks reused by each sync of an operator slot's acceptable-preference WMEs.
+    pub(super) slot_marks: (super::prefs::Marks, super::prefs::Marks),
     pub(super) prefs: Vec<Option<Pref>>,
     pub(super) free_prefs: Vec<u32>,
     pub(super) slots: Vec<Slot>,
@@ -290,6 +292,7 @@ impl Agent {
             retractions: Vec::new(),
             retraction_scratch: Vec::new(),
             fired_scratch: Vec::new(),
+            slot_marks: Default::default(),
             prefs: Vec::new(),
             free_prefs: Vec::new(),
             slots: Vec::new(),
@@ -658,7 +661,7 @@ impl Agent {
         let list = self.slots[s].of(PrefType::Acceptable);
         let at = list.iter().position(|q| *q == cand).unwrap_or(0);
         let mut roots = Vec::new();
-        for q in list[at..].iter() {
+        for q in list.iter().skip(at) {
             let q = self.pref(*q);
             if q.level == level
                 && let Some(i) = q.inst
@@ -1314,10 +1317,7 @@ impl Agent {
         let p = self.pref(pid).clone();
         let s = p.slot as usize;
         debug_assert!(self.slots[s].id == p.id && self.slots[s].attr == p.attr);
-        let list = &mut self.slots[s].lists[p.ty.index()];
-        if let Some(i) = find_from_both_ends(list, pid) {
-            list.remove(i);
-        }
+        self.slots[s].lists[p.ty.index()].remove(pid);
         self.mark_changed(s);
         self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = false;
         self.link_removed(Some(p.id), p.value);
@@ -1488,10 +1488,12 @@ impl Agent {
     }
 
     pub(super) fn sync_acceptable_wmes(&mut self, s: usize) {
-        // A state can have hundreds of proposed operators (Manners): sets above a
-        // handful, scans below.
+        // A state can have hundreds of proposed operators (Manners), and this runs each
+        // elaboration cycle its slot changes: marks above a handful, scans below.
         let mut wanted: Vec<Symbol> = Vec::new();
-        let mut wanted_set: FxSet<Symbol> = FxSet::default();
+        let (mut wanted_set, mut have) = std::mem::take(&mut self.slot_marks);
+        wanted_set.clear();
+        have.clear();
         let n = self.slots[s].of(PrefType::Require).len()
             + self.slots[s].of(PrefType::Acceptable).len();
         let big = n > SCAN;
@@ -1510,7 +1512,7 @@ impl Agent {
         }
         let is_wanted = |v: &Symbol| {
             if big {
-                wanted_set.contains(v)
+                wanted_set.contains(*v)
             } else {
                 wanted.contains(v)
             }
@@ -1521,17 +1523,13 @@ impl Agent {
         for (v, w) in existing {
             if is_wanted(&v) {
                 kept.push((v, w));
+                have.insert(v);
             } else {
                 gone.push((v, w));
             }
         }
-        let have = PairValues::of(&kept);
-        let mut added = Vec::new();
-        for v in &wanted {
-            if !have.contains(&kept, *v) {
-                added.push(*v);
-            }
-        }
+        let added: Vec<Symbol> = wanted.into_iter().filter(|v| !have.contains(*v)).collect();
+        self.slot_marks = (wanted_set, have);
         self.slots[s].acceptable_wmes = kept;
         for (v, w) in gone {
             // Losing the acceptable preference of the selected operator removes it at once.
@@ -1573,22 +1571,4 @@ impl Agent {
         self.ownership();
         self.flush_wm();
     }
-}
-
-/// The position of `x` in `list`, looking from both ends at once: a slot can hold hundreds
-/// of preferences, and an instantiation's retraction usually takes away one of the newest
-/// (at the front) or the oldest (at the back).
-fn find_from_both_ends(list: &[PrefId], x: PrefId) -> Option<usize> {
-    let (mut i, mut j) = (0usize, list.len());
-    while i < j {
-        if list[i] == x {
-            return Some(i);
-        }
-        j -= 1;
-        if list[j] == x {
-            return Some(j);
-        }
-        i += 1;
-    }
-    None
 }

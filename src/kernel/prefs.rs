@@ -12,6 +12,77 @@ use crate::wm::{Symbol, WmeId};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct PrefId(pub u32);
 
+/// The preferences of one type in one slot, in Soar's order (by goal level, newest first
+/// within a level), stored in the reverse of that order: new top-level preferences are
+/// the common addition and the newest go first on a retraction, and a slot can hold
+/// hundreds (Manners' proposals), so both are pushes and pops at the end of the vector.
+#[derive(Clone, Debug, Default)]
+pub struct PrefList(Vec<PrefId>);
+
+impl PrefList {
+    /// Number of preferences.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// The preferences in Soar's order.
+    pub fn iter(&self) -> std::iter::Rev<std::slice::Iter<'_, PrefId>> {
+        self.0.iter().rev()
+    }
+
+    /// The first in Soar's order.
+    pub fn first(&self) -> Option<&PrefId> {
+        self.0.last()
+    }
+
+    /// Put `pid` at position `pos` of Soar's order.
+    pub fn insert(&mut self, pos: usize, pid: PrefId) {
+        self.0.insert(self.0.len() - pos, pid);
+    }
+
+    /// Take `pid` out; whether it was there.
+    pub fn remove(&mut self, pid: PrefId) -> bool {
+        let v = &self.0;
+        // Look from both ends at once: a retraction usually takes one of the newest or
+        // one of the oldest.
+        let (mut i, mut j) = (0usize, v.len());
+        while i < j {
+            if v[j - 1] == pid {
+                self.0.remove(j - 1);
+                return true;
+            }
+            if v[i] == pid {
+                self.0.remove(i);
+                return true;
+            }
+            i += 1;
+            j -= 1;
+        }
+        false
+    }
+
+    /// Empty it, keeping its storage.
+    pub fn clear(&mut self) {
+        self.0.clear();
+    }
+}
+
+/// An empty list, for [`Values::of`] with one list.
+static NO_PREFS: PrefList = PrefList(Vec::new());
+
+impl<'a> IntoIterator for &'a PrefList {
+    type Item = &'a PrefId;
+    type IntoIter = std::iter::Rev<std::slice::Iter<'a, PrefId>>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
+}
+
 /// An instantiation's handle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct InstId(pub u64);
@@ -58,7 +129,7 @@ pub struct Slot {
     /// A goal's `^operator` slot, decided by the decision phase.
     pub context: bool,
     /// Preferences by type, in Soar's order.
-    pub lists: [Vec<PrefId>; PrefType::COUNT],
+    pub lists: [PrefList; PrefType::COUNT],
     /// The WMEs of the slot: for a context slot, the selected operator (at most one).
     pub wmes: Vec<(Symbol, WmeId)>,
     /// For a context slot, the acceptable-preference WMEs (`^operator O1 +`).
@@ -99,7 +170,7 @@ impl Slot {
         self.id = id;
         self.attr = attr;
         self.context = context;
-        self.lists.iter_mut().for_each(Vec::clear);
+        self.lists.iter_mut().for_each(PrefList::clear);
         self.wmes.clear();
         self.acceptable_wmes.clear();
         self.changed = false;
@@ -107,7 +178,7 @@ impl Slot {
     }
 
     /// The preferences of one type.
-    pub fn of(&self, t: PrefType) -> &[PrefId] {
+    pub fn of(&self, t: PrefType) -> &PrefList {
         &self.lists[t.index()]
     }
 }
@@ -160,6 +231,53 @@ pub struct Semantics {
 /// Below this many values a membership test scans; above it, it hashes.
 pub(super) const SCAN: usize = 8;
 
+/// Sets of symbols built and dropped over and over (a big operator slot's proposed values,
+/// once per elaboration cycle): an identifier is marked with a stamp in a table indexed
+/// by its number, so neither building nor asking hashes; other symbols go in a hash set.
+/// Starting a new set is a new stamp. Call [`Marks::clear`] before the first use.
+#[derive(Debug, Default)]
+pub(super) struct Marks {
+    stamp: u32,
+    ids: Vec<u32>,
+    others: crate::rete::store::FxSet<Symbol>,
+}
+
+impl Marks {
+    /// Start an empty set.
+    pub(super) fn clear(&mut self) {
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.ids.fill(0);
+            self.stamp = 1;
+        }
+        self.others.clear();
+    }
+
+    /// Add `v`; whether it was not there.
+    pub(super) fn insert(&mut self, v: Symbol) -> bool {
+        match v {
+            Symbol::Id(i) => {
+                let i = i as usize;
+                if self.ids.len() <= i {
+                    self.ids.resize(i + 1, 0);
+                }
+                let new = self.ids[i] != self.stamp;
+                self.ids[i] = self.stamp;
+                new
+            }
+            _ => self.others.insert(v),
+        }
+    }
+
+    /// Whether `v` is in the set.
+    pub(super) fn contains(&self, v: Symbol) -> bool {
+        match v {
+            Symbol::Id(i) => self.ids.get(i as usize) == Some(&self.stamp),
+            _ => self.others.contains(&v),
+        }
+    }
+}
+
 /// Membership in a slot's `(value, _)` pairs (its WMEs, its wanted values): a scan for a
 /// few (most slots hold one value), a hash set for many (a state's proposed operators).
 pub(super) struct PairValues(Option<crate::rete::store::FxSet<Symbol>>);
@@ -183,13 +301,13 @@ impl PairValues {
 /// hash set for long ones (Manners proposes hundreds of operators in one slot, and the
 /// semantics must stay linear in them).
 enum Values<'a> {
-    Scan([&'a [PrefId]; 2], &'a [Option<Pref>]),
+    Scan([&'a PrefList; 2], &'a [Option<Pref>]),
     Set(crate::rete::store::FxSet<Symbol>),
 }
 
 impl<'a> Values<'a> {
     /// The values of one list, or of two.
-    fn of(a: &'a [PrefId], b: &'a [PrefId], prefs: &'a [Option<Pref>]) -> Values<'a> {
+    fn of(a: &'a PrefList, b: &'a PrefList, prefs: &'a [Option<Pref>]) -> Values<'a> {
         if a.len() + b.len() <= SCAN {
             return Values::Scan([a, b], prefs);
         }
@@ -216,7 +334,7 @@ impl<'a> Values<'a> {
 /// appearance (Soar builds its candidate lists by pushing on the front), leaving out
 /// values `skip` says to.
 fn first_of_each(
-    list: &[PrefId],
+    list: &PrefList,
     prefs: &[Option<Pref>],
     skip: impl Fn(Symbol) -> bool,
 ) -> Vec<PrefId> {
@@ -319,7 +437,7 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
     // Best.
     let best = slot.of(PrefType::Best);
     if !best.is_empty() {
-        let best = Values::of(best, &[], prefs);
+        let best = Values::of(best, &NO_PREFS, prefs);
         let bests: Vec<PrefId> = cands
             .iter()
             .copied()
@@ -335,7 +453,7 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
     // Worst.
     let worst = slot.of(PrefType::Worst);
     if !worst.is_empty() {
-        let worst = Values::of(worst, &[], prefs);
+        let worst = Values::of(worst, &NO_PREFS, prefs);
         let rest: Vec<PrefId> = cands
             .iter()
             .copied()
@@ -349,8 +467,8 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
         }
     }
     // Indifference.
-    let unary = Values::of(slot.of(PrefType::UnaryIndifferent), &[], prefs);
-    let numeric = Values::of(slot.of(PrefType::NumericIndifferent), &[], prefs);
+    let unary = Values::of(slot.of(PrefType::UnaryIndifferent), &NO_PREFS, prefs);
+    let numeric = Values::of(slot.of(PrefType::NumericIndifferent), &NO_PREFS, prefs);
     let binary = |a: Symbol, b: Symbol| {
         slot.of(PrefType::BinaryIndifferent).iter().any(|x| {
             let (v, r) = (p(x).value, p(x).referent.expect("binary"));
@@ -392,7 +510,7 @@ pub fn run_semantics(slot: &Slot, prefs: &[Option<Pref>]) -> Semantics {
 /// reverse of the acceptable list, each value once). Linear in the slot's preferences: a
 /// slot can hold thousands of them (CountTest).
 pub fn non_context_values(slot: &Slot, prefs: &[Option<Pref>]) -> Vec<PrefId> {
-    let rejected = Values::of(slot.of(PrefType::Reject), &[], prefs);
+    let rejected = Values::of(slot.of(PrefType::Reject), &NO_PREFS, prefs);
     first_of_each(slot.of(PrefType::Acceptable), prefs, |v| {
         rejected.contains(v)
     })
