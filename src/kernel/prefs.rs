@@ -515,3 +515,55 @@ pub fn non_context_values(slot: &Slot, prefs: &[Option<Pref>]) -> Vec<PrefId> {
         rejected.contains(v)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ids(l: &PrefList) -> Vec<u32> {
+        l.iter().map(|p| p.0).collect()
+    }
+
+    #[test]
+    fn pref_list_keeps_soar_order_whatever_the_storage() {
+        let mut l = PrefList::default();
+        // Newest first: each new one at position 0.
+        for i in 1..=4 {
+            l.insert(0, PrefId(i));
+        }
+        assert_eq!(ids(&l), [4, 3, 2, 1]);
+        assert_eq!(l.first(), Some(&PrefId(4)));
+        // A lower level's preference goes after the others (at the end of Soar's order),
+        // and one in the middle where it is put.
+        l.insert(4, PrefId(9));
+        l.insert(2, PrefId(7));
+        assert_eq!(ids(&l), [4, 3, 7, 2, 1, 9]);
+        assert_eq!((l.len(), l.is_empty()), (6, false));
+        // Removal from either end and from the middle; a missing one is reported.
+        assert!(l.remove(PrefId(4)) && l.remove(PrefId(9)) && l.remove(PrefId(2)));
+        assert!(!l.remove(PrefId(2)));
+        assert_eq!(ids(&l), [3, 7, 1]);
+        assert_eq!((&l).into_iter().count(), 3);
+        l.clear();
+        assert!(l.is_empty() && l.first().is_none());
+    }
+
+    #[test]
+    fn marks_start_empty_each_time_for_every_kind_of_symbol() {
+        let mut m = Marks::default();
+        m.clear();
+        assert!(m.insert(Symbol::Id(5)) && !m.insert(Symbol::Id(5)));
+        assert!(m.insert(Symbol::Str(5)) && !m.insert(Symbol::Str(5)));
+        assert!(m.contains(Symbol::Id(5)) && m.contains(Symbol::Str(5)));
+        assert!(!m.contains(Symbol::Id(6)) && !m.contains(Symbol::Int(5)));
+        m.clear();
+        assert!(!m.contains(Symbol::Id(5)) && !m.contains(Symbol::Str(5)));
+        assert!(m.insert(Symbol::Id(5)));
+        // At the stamp's wrap the table is reset: neither an old mark nor an unmarked
+        // entry (stamp 0) reads as present.
+        m.stamp = u32::MAX;
+        m.insert(Symbol::Id(7));
+        m.clear();
+        assert!(!m.contains(Symbol::Id(7)) && !m.contains(Symbol::Id(6)));
+    }
+}
