@@ -179,6 +179,8 @@ pub struct Known {
 /// `Agent::buffered` states.
 const BUFFERED_ADD: u8 = 1;
 const BUFFERED_REMOVE: u8 = 2;
+/// Up to this many slots per identifier, `find_slot` scans the identifier's list.
+const FEW_SLOTS: usize = 16;
 
 /// A Soar agent.
 pub struct Agent {
@@ -246,8 +248,10 @@ pub struct Agent {
     pub(super) justified_by: FxMap<u64, Vec<u64>>,
     /// What substate instantiations matched, for backtracing (see `results.rs`).
     pub(super) records: FxMap<u64, super::results::Record>,
-    /// The slots of each identifier.
-    pub(super) slots_of: super::by_id::ById<usize>,
+    /// The slots of each identifier, with their attributes: most identifiers have a few,
+    /// so finding `(id ^attr)`'s slot is a short scan of one list instead of a probe into
+    /// `slot_index` (see [`Agent::find_slot`]).
+    pub(super) slots_of: super::by_id::ById<(Symbol, usize)>,
     /// The WMEs of each identifier.
     pub(super) wmes_of: super::by_id::ById<WmeId>,
     /// Per WME (by arena index): its position in its identifier's `wmes_of` list, so that
@@ -703,7 +707,7 @@ impl Agent {
                 if self.pref(pref).o_supported || level == 1 {
                     continue;
                 }
-                let Some(&s) = self.slot_index.get(&(id, attr)) else {
+                let Some(s) = self.find_slot(id, attr) else {
                     continue;
                 };
                 let cands: Vec<(u64, u32)> = self.slots[s]
@@ -1211,8 +1215,20 @@ impl Agent {
         }
     }
 
+    /// The slot of `(id ^attr)`, if it exists.
+    #[inline]
+    pub(super) fn find_slot(&self, id: Symbol, attr: Symbol) -> Option<usize> {
+        match self.slots_of.get(&id) {
+            Some(list) if list.len() <= FEW_SLOTS => {
+                list.iter().find(|(a, _)| *a == attr).map(|(_, s)| *s)
+            }
+            Some(_) => self.slot_index.get(&(id, attr)).copied(),
+            None => None,
+        }
+    }
+
     pub(super) fn slot_for(&mut self, id: Symbol, attr: Symbol) -> usize {
-        if let Some(&s) = self.slot_index.get(&(id, attr)) {
+        if let Some(s) = self.find_slot(id, attr) {
             return s;
         }
         let context = attr == self.known.operator && self.syms.is_goal(id);
@@ -1227,7 +1243,7 @@ impl Agent {
             }
         };
         self.slot_index.insert((id, attr), s);
-        self.slots_of.push(id, s);
+        self.slots_of.push(id, (attr, s));
         s
     }
 
@@ -1245,7 +1261,7 @@ impl Agent {
         if self.slot_index.get(&key) == Some(&s) {
             self.slot_index.remove(&key);
             if let Some(ss) = self.slots_of.get_mut(&key.0) {
-                ss.retain(|x| *x != s);
+                ss.retain(|(_, x)| *x != s);
                 if ss.is_empty() {
                     self.slots_of.remove(&key.0);
                 }
@@ -1359,7 +1375,7 @@ impl Agent {
                 let p = self.pref(*pid).clone();
                 if p.ty == PrefType::Reject
                     && p.o_supported
-                    && let Some(&s) = self.slot_index.get(&(p.id, p.attr))
+                    && let Some(s) = self.find_slot(p.id, p.attr)
                 {
                     {
                         let all: Vec<PrefId> =

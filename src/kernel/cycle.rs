@@ -398,7 +398,7 @@ impl Agent {
 
     /// The `^name` of an operator, if it has one.
     pub fn operator_name(&self, op: Symbol) -> Option<String> {
-        let s = *self.slot_index.get(&(op, self.known.name))?;
+        let s = self.find_slot(op, self.known.name)?;
         self.slots[s]
             .wmes
             .first()

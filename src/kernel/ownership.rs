@@ -133,7 +133,7 @@ impl Agent {
             }
         }
         if let Some(ss) = self.slots_of.get(&id) {
-            for &s in ss {
+            for &(_, s) in ss {
                 for list in &self.slots[s].lists {
                     for p in list {
                         let p = self.pref(*p);
@@ -220,7 +220,11 @@ impl Agent {
             }
             self.wm_remove(w);
         }
-        let slots: Vec<usize> = self.slots_of.get(&id).cloned().unwrap_or_default();
+        let slots: Vec<usize> = self
+            .slots_of
+            .get(&id)
+            .map(|l| l.iter().map(|(_, s)| *s).collect())
+            .unwrap_or_default();
         for &s in &slots {
             self.slots[s].wmes.clear();
             self.slots[s].acceptable_wmes.clear();

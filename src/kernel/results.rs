@@ -107,7 +107,7 @@ impl Agent {
     /// first acceptable (or require) preference for its value, the one at `level` if any.
     pub(super) fn supporting_pref(&self, w: WmeId, level: u32) -> Option<PrefId> {
         let wme = self.wm.get(w)?;
-        let &s = self.slot_index.get(&(wme.id, wme.attr))?;
+        let s = self.find_slot(wme.id, wme.attr)?;
         let slot = &self.slots[s];
         let mut first = None;
         for t in [PrefType::Require, PrefType::Acceptable] {
@@ -292,7 +292,7 @@ impl Agent {
                             pid
                         } else {
                             // A clone at the instantiation's level, if there is one.
-                            let Some(&s) = self.slot_index.get(&(p.id, p.attr)) else {
+                            let Some(s) = self.find_slot(p.id, p.attr) else {
                                 continue;
                             };
                             match self.slots[s].of(p.ty).iter().find(|q| {
@@ -318,7 +318,7 @@ impl Agent {
                     // Steps run in reverse push order: push the tail first.
                     let mut steps: Vec<Work> = Vec::new();
                     if let Some(slots) = self.slots_of.get(&sym) {
-                        for &s in slots {
+                        for &(_, s) in slots {
                             let slot = &self.slots[s];
                             for list in &slot.lists {
                                 for q in list {
