@@ -11,7 +11,7 @@
 use super::exploration::Exploration;
 pub(super) use super::pending::Pending;
 use super::pending::{MatchKey, PendingQueue};
-use super::prefs::{ImpasseKind, InstId, PairValues, Pref, PrefId, SCAN, Slot, non_context_values};
+use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, non_context_values};
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
 use crate::lang::ast;
@@ -202,7 +202,8 @@ pub struct Agent {
     pub(super) retraction_scratch: Vec<u64>,
     /// Storage reused by each preference phase for the instantiations it fires.
     pub(super) fired_scratch: Vec<u64>,
-    /// Marks reused by each sync of an operator slot's acceptable-preference WMEs.
+    /// Marks reused by each decision of a slot with several values: the values wanted,
+    /// the values its WMEs already have.
     pub(super) slot_marks: (super::prefs::Marks, super::prefs::Marks),
     pub(super) prefs: Vec<Option<Pref>>,
     pub(super) free_prefs: Vec<u32>,
@@ -1428,13 +1429,19 @@ impl Agent {
                 .iter()
                 .map(|p| (self.pref(*p).value, *p))
                 .collect();
-            let wanted_index = PairValues::of(&wanted);
+            let (mut wanted_set, mut have) = std::mem::take(&mut self.slot_marks);
+            wanted_set.clear();
+            have.clear();
+            for (v, _) in &wanted {
+                wanted_set.insert(*v);
+            }
             let existing = std::mem::take(&mut self.slots[s].wmes);
             let mut kept = Vec::with_capacity(existing.len().max(wanted.len()));
             let mut gone = Vec::new();
             for (v, w) in existing {
-                if wanted_index.contains(&wanted, v) {
+                if wanted_set.contains(v) {
                     kept.push((v, w));
+                    have.insert(v);
                 } else {
                     gone.push(w);
                 }
@@ -1443,17 +1450,17 @@ impl Agent {
                 self.gds_check_removal(w);
                 self.wm_remove(w);
             }
-            let have = PairValues::of(&kept);
             let (id, attr) = (self.slots[s].id, self.slots[s].attr);
             let mut added: Vec<(Symbol, WmeId)> = Vec::new();
             for (v, cand) in wanted {
-                if !have.contains(&kept, v) {
+                if !have.contains(v) {
                     let w = self.wm_add(id, attr, v, false);
                     added.push((v, w));
                     // An o-supported WME made in a substate: its goal dependency set.
                     self.gds_for_new_wme(s, cand);
                 }
             }
+            self.slot_marks = (wanted_set, have);
             // New values go in front, the newest first, as Soar's slot lists are.
             if added.is_empty() {
                 self.slots[s].wmes = kept;
@@ -1505,39 +1512,24 @@ impl Agent {
 
     pub(super) fn sync_acceptable_wmes(&mut self, s: usize) {
         // A state can have hundreds of proposed operators (Manners), and this runs each
-        // elaboration cycle its slot changes: marks above a handful, scans below.
+        // elaboration cycle its slot changes: membership by marks, not hashing.
         let mut wanted: Vec<Symbol> = Vec::new();
         let (mut wanted_set, mut have) = std::mem::take(&mut self.slot_marks);
         wanted_set.clear();
         have.clear();
-        let n = self.slots[s].of(PrefType::Require).len()
-            + self.slots[s].of(PrefType::Acceptable).len();
-        let big = n > SCAN;
         for t in [PrefType::Require, PrefType::Acceptable] {
             for p in self.slots[s].of(t) {
                 let v = self.pref(*p).value;
-                let new = if big {
-                    wanted_set.insert(v)
-                } else {
-                    !wanted.contains(&v)
-                };
-                if new {
+                if wanted_set.insert(v) {
                     wanted.push(v);
                 }
             }
         }
-        let is_wanted = |v: &Symbol| {
-            if big {
-                wanted_set.contains(*v)
-            } else {
-                wanted.contains(v)
-            }
-        };
         let existing = std::mem::take(&mut self.slots[s].acceptable_wmes);
         let mut kept = Vec::with_capacity(existing.len());
         let mut gone = Vec::new();
         for (v, w) in existing {
-            if is_wanted(&v) {
+            if wanted_set.contains(v) {
                 kept.push((v, w));
                 have.insert(v);
             } else {

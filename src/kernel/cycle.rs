@@ -230,7 +230,7 @@ impl Agent {
                 if cands.is_empty() {
                     kind = ImpasseKind::NoChange;
                 } else if sem.indifferent && cands.len() > 1 {
-                    let values = self.numeric_values(s, &cands);
+                    let values = self.numeric_values(s, cands.iter().map(|c| self.pref(*c).value));
                     let pick = choose(&self.settings.exploration, &values, &mut self.rng);
                     cands = vec![cands[pick]];
                 }
@@ -327,9 +327,10 @@ impl Agent {
         true
     }
 
-    /// The numeric values of candidates `cands` in slot `s`, in one pass over the slot's
-    /// numeric-indifferent preferences (summed or averaged as the settings say).
-    fn numeric_values(&self, s: usize, cands: &[PrefId]) -> Vec<f64> {
+    /// The numeric values of `values` in slot `s`, in one pass over the slot's
+    /// numeric-indifferent preferences (summed or averaged as the settings say; 0 for a
+    /// value with none).
+    fn numeric_values(&self, s: usize, values: impl Iterator<Item = Symbol>) -> Vec<f64> {
         let mut acc: crate::rete::store::FxMap<Symbol, (f64, u32)> = Default::default();
         for p in self.slots[s].of(PrefType::NumericIndifferent) {
             let p = self.pref(*p);
@@ -339,9 +340,8 @@ impl Agent {
                 e.1 += 1;
             }
         }
-        cands
-            .iter()
-            .map(|c| match acc.get(&self.pref(*c).value) {
+        values
+            .map(|v| match acc.get(&v) {
                 None => 0.0,
                 Some(&(sum, n)) => match self.settings.exploration.mode {
                     NumericMode::Sum => sum,
@@ -349,23 +349,6 @@ impl Agent {
                 },
             })
             .collect()
-    }
-
-    fn numeric_value(&self, s: usize, v: Symbol) -> f64 {
-        let vals: Vec<f64> = self.slots[s]
-            .of(PrefType::NumericIndifferent)
-            .iter()
-            .map(|p| self.pref(*p))
-            .filter(|p| p.value == v)
-            .filter_map(|p| p.referent.and_then(|r| r.as_f64()))
-            .collect();
-        if vals.is_empty() {
-            return 0.0;
-        }
-        match self.settings.exploration.mode {
-            NumericMode::Sum => vals.iter().sum(),
-            NumericMode::Avg => vals.iter().sum::<f64>() / vals.len() as f64,
-        }
     }
 
     fn candidate(&self, s: usize, v: Symbol) -> Candidate {
@@ -384,7 +367,7 @@ impl Agent {
                     .unwrap_or_default();
                 preferences.push(format!("{}{r}", p.ty.symbol()));
                 if p.ty == PrefType::NumericIndifferent {
-                    numeric = Some(self.numeric_value(s, v));
+                    numeric = Some(self.numeric_values(s, std::iter::once(v))[0]);
                 }
             }
         }

@@ -229,12 +229,13 @@ pub struct Semantics {
 }
 
 /// Below this many values a membership test scans; above it, it hashes.
-pub(super) const SCAN: usize = 8;
+const SCAN: usize = 8;
 
-/// Sets of symbols built and dropped over and over (a big operator slot's proposed values,
-/// once per elaboration cycle): an identifier is marked with a stamp in a table indexed
-/// by its number, so neither building nor asking hashes; other symbols go in a hash set.
-/// Starting a new set is a new stamp. Call [`Marks::clear`] before the first use.
+/// Sets of symbols built and dropped over and over (a slot's wanted values and its WMEs'
+/// values, each time it is decided; an operator slot can hold hundreds): an identifier
+/// is marked with a stamp in a table indexed by its number, so neither building nor
+/// asking hashes; other symbols go in a hash set. Starting a new set is a new stamp.
+/// Call [`Marks::clear`] before the first use.
 #[derive(Debug, Default)]
 pub(super) struct Marks {
     stamp: u32,
@@ -274,25 +275,6 @@ impl Marks {
         match v {
             Symbol::Id(i) => self.ids.get(i as usize) == Some(&self.stamp),
             _ => self.others.contains(&v),
-        }
-    }
-}
-
-/// Membership in a slot's `(value, _)` pairs (its WMEs, its wanted values): a scan for a
-/// few (most slots hold one value), a hash set for many (a state's proposed operators).
-pub(super) struct PairValues(Option<crate::rete::store::FxSet<Symbol>>);
-
-impl PairValues {
-    /// The index of `list`'s values.
-    pub(super) fn of<T>(list: &[(Symbol, T)]) -> PairValues {
-        PairValues((list.len() > SCAN).then(|| list.iter().map(|(v, _)| *v).collect()))
-    }
-
-    /// Whether `v` is among `list`'s values (`list` as given to [`PairValues::of`]).
-    pub(super) fn contains<T>(&self, list: &[(Symbol, T)], v: Symbol) -> bool {
-        match &self.0 {
-            Some(set) => set.contains(&v),
-            None => list.iter().any(|(x, _)| *x == v),
         }
     }
 }

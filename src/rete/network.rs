@@ -94,6 +94,8 @@ pub struct Rete {
     pub(crate) multi: FxMap<crate::wm::Symbol, u32>,
     scratch_amems: Vec<u32>,
     scratch_succ: Vec<u32>,
+    /// The walk over a doomed WME's tokens ([`Matcher::will_remove`]).
+    scratch_tokens: Vec<u32>,
 }
 
 impl Default for Rete {
@@ -124,6 +126,7 @@ impl Rete {
             multi: FxMap::default(),
             scratch_amems: Vec::new(),
             scratch_succ: Vec::new(),
+            scratch_tokens: Vec::new(),
         }
     }
 
@@ -147,7 +150,9 @@ impl Rete {
     pub(crate) fn begin(&mut self) {
         self.epoch = self.epoch.wrapping_add(1);
         if self.epoch == 0 || self.epoch == DOOMED {
-            // After 2^32 calls: old epochs could be mistaken for the current one.
+            // After 2^32 calls old epochs could be mistaken for the current one, and no
+            // call may have `DOOMED`'s: start over (marks of doomed tokens go too, which
+            // only means their matches are built as if unannounced).
             for i in 0..self.toks.pool.capacity() as u32 {
                 self.toks.pool[i].epoch = 0;
             }
@@ -287,7 +292,7 @@ impl Matcher for Rete {
         self.doomed[i] = true;
         // Its tokens and everything built on them will go with it: mark them, so that
         // a new WME joining one of them does not build on it.
-        let mut stack = std::mem::take(&mut self.scratch_succ);
+        let mut stack = std::mem::take(&mut self.scratch_tokens);
         stack.clear();
         let mut t = self.toks.by_wme[i];
         while t != NONE {
@@ -303,7 +308,7 @@ impl Matcher for Rete {
                 c = self.toks.pool[c].next_sib;
             }
         }
-        self.scratch_succ = stack;
+        self.scratch_tokens = stack;
     }
 
     fn take_changes(&mut self, out: &mut Vec<MatchChange>) {
