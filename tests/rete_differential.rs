@@ -409,6 +409,12 @@ impl Harness {
     }
 }
 
+/// When the RETE hashes a join or negative node's memory: from the first token, after a
+/// few (so that cases cross over while tokens are live), or at the default.
+fn hash_threshold() -> impl Strategy<Value = u32> {
+    prop_oneof![Just(0u32), Just(1), Just(2), Just(8)]
+}
+
 fn cases() -> u32 {
     std::env::var("PROPTEST_CASES")
         .ok()
@@ -425,8 +431,10 @@ proptest! {
         initial in prop::collection::vec(add_strategy(), 0..14),
         rules in prop::collection::vec(rule_strategy(), 1..4),
         ops in prop::collection::vec(op_strategy(), 1..40),
+        hash_at in hash_threshold(),
     ) {
         let mut h = Harness::new();
+        h.rete.set_hash_threshold(hash_at);
         for op in &initial {
             h.step(op)?;
         }
@@ -601,6 +609,7 @@ proptest! {
         initial in prop::collection::vec(add_strategy(), 0..14),
         rules in prop::collection::vec(rule_strategy(), 1..4),
         phases in prop::collection::vec(phase_strategy(), 1..12),
+        hash_at in hash_threshold(),
     ) {
         let mut run = AnnounceRun {
             u: universe(),
@@ -610,6 +619,8 @@ proptest! {
             told: Rete::new(),
             rules: Vec::new(),
         };
+        run.plain.set_hash_threshold(hash_at);
+        run.told.set_hash_threshold(hash_at);
         for op in &initial {
             let (a, b) = run.add(op);
             prop_assert_eq!(a, b);

@@ -153,6 +153,10 @@ pub(crate) struct Amem {
     pub succ: u32,
     /// Number of beta nodes reading it.
     pub refs: u32,
+    /// Whether its hashed indexes hold its WMEs: only once it has outgrown
+    /// [`AlphaNet::hash_at`] (a few WMEs are cheaper to pass over than to file by key);
+    /// until then a lookup gets the plain list, to be filtered by key.
+    pub hashed: bool,
 }
 
 /// One index of an alpha memory: its WMEs bucketed by the fields in `mask`.
@@ -216,11 +220,28 @@ pub(crate) struct AlphaNet {
     mask_users: [u32; 8],
     used_masks: Vec<u8>,
     by_spec: FxMap<AmemSpec, u32>,
+    /// A memory's hashed indexes are filled once it holds more WMEs than this.
+    pub hash_at: u32,
 }
 
 impl AlphaNet {
+    /// An empty network whose memories are hashed once they hold more than `n` WMEs.
+    pub(crate) fn with_hash_threshold(n: u32) -> AlphaNet {
+        AlphaNet {
+            hash_at: n,
+            ..AlphaNet::default()
+        }
+    }
+
     /// Put `w` into every memory whose tests it passes; push those memories on `out`.
-    pub(crate) fn add_wme(&mut self, w: WmeId, wme: &Wme, syms: &Symbols, out: &mut Vec<u32>) {
+    pub(crate) fn add_wme(
+        &mut self,
+        w: WmeId,
+        wme: &Wme,
+        syms: &Symbols,
+        wm: &WorkingMemory,
+        out: &mut Vec<u32>,
+    ) {
         let start = out.len();
         let f = fields(wme);
         for &m in &self.used_masks {
@@ -239,7 +260,7 @@ impl AlphaNet {
             self.wme_entries.resize(w.0 as usize + 1, NONE);
         }
         for &a in &out[start..] {
-            self.insert(a, w, wme);
+            self.insert(a, w, wme, wm);
         }
     }
 
@@ -273,11 +294,39 @@ impl AlphaNet {
         }
     }
 
-    fn insert(&mut self, a: u32, w: WmeId, wme: &Wme) {
-        self.amems[a].count += 1;
-        for i in 0..self.amems[a].indexes.len() {
+    fn insert(&mut self, a: u32, w: WmeId, wme: &Wme, wm: &WorkingMemory) {
+        let m = &mut self.amems[a];
+        m.count += 1;
+        if !m.hashed && m.count > self.hash_at {
+            self.hash_memory(a, wm);
+        }
+        let n = if self.amems[a].hashed {
+            self.amems[a].indexes.len()
+        } else {
+            1
+        };
+        for i in 0..n {
             let index = self.amems[a].indexes[i];
             self.insert_entry(index, w, wme);
+        }
+    }
+
+    /// Fill memory `a`'s hashed indexes with the WMEs it holds; from now on they are kept.
+    fn hash_memory(&mut self, a: u32, wm: &WorkingMemory) {
+        self.amems[a].hashed = true;
+        for i in 1..self.amems[a].indexes.len() {
+            let ix = self.amems[a].indexes[i];
+            self.fill_index(a, ix, wm);
+        }
+    }
+
+    /// Put every WME of memory `a` into its index `ix`.
+    fn fill_index(&mut self, a: u32, ix: u32, wm: &WorkingMemory) {
+        let mut e = self.buckets[self.indexes[self.amems[a].indexes[0]].all].head;
+        while e != NONE {
+            let w = WmeId(self.entries[e].wme);
+            self.insert_entry(ix, w, wm.wme(w));
+            e = self.entries[e].next;
         }
     }
 
@@ -350,7 +399,8 @@ impl AlphaNet {
         self.entries.free(e);
     }
 
-    /// The bucket of `index` holding WMEs with key `key`, if any.
+    /// The bucket of `index` holding WMEs with key `key`, if any (the index is filled:
+    /// mask 0, or its memory is hashed).
     #[inline]
     pub(crate) fn bucket(&self, index: u32, key: &Key) -> Option<u32> {
         let ix = &self.indexes[index];
@@ -367,6 +417,7 @@ impl AlphaNet {
         spec: AmemSpec,
         live: impl Iterator<Item = (WmeId, &'w Wme)>,
         syms: &Symbols,
+        wm: &WorkingMemory,
     ) -> u32 {
         if let Some(&a) = self.by_spec.get(&spec) {
             self.amems[a].refs += 1;
@@ -378,6 +429,7 @@ impl AlphaNet {
             indexes: Vec::new(),
             succ: NONE,
             refs: 1,
+            hashed: false,
         });
         let all = self.buckets.alloc(ABucket { head: NONE, len: 0 });
         let ix = self.indexes.alloc(AIndex {
@@ -400,7 +452,7 @@ impl AlphaNet {
                 if self.wme_entries.len() <= w.0 as usize {
                     self.wme_entries.resize(w.0 as usize + 1, NONE);
                 }
-                self.insert(a, w, wme);
+                self.insert(a, w, wme, wm);
             }
         }
         a
@@ -427,11 +479,8 @@ impl AlphaNet {
             all: NONE,
         });
         self.amems[a].indexes.push(ix);
-        let mut e = self.buckets[self.indexes[self.amems[a].indexes[0]].all].head;
-        while e != NONE {
-            let w = WmeId(self.entries[e].wme);
-            self.insert_entry(ix, w, wm.wme(w));
-            e = self.entries[e].next;
+        if self.amems[a].hashed {
+            self.fill_index(a, ix, wm);
         }
         ix
     }

@@ -8,7 +8,7 @@
 //! linked into its alpha memory's successor list only while its left memory is non-empty
 //! (right unlinking), so a WME never visits a node that has nothing to join with.
 
-use super::alpha::{Key, PAD, fields};
+use super::alpha::{Key, PAD, fields, masked};
 use super::cond::Rel;
 use super::naive::rel_holds;
 use super::network::Rete;
@@ -140,7 +140,9 @@ pub(crate) struct Node {
     pub count: u32,
     /// First bucket of its memory.
     pub first_bucket: u32,
-    /// For a node whose memory is not hashed: its one bucket.
+    /// While its memory is not hashed: its one bucket (for good when the node has no
+    /// equality test to hash on; a join or negative node's memory becomes hashed once it
+    /// outgrows [`Rete::set_hash_threshold`]).
     pub single: u32,
     /// Next node in the alpha memory's successor list.
     pub succ_next: u32,
@@ -197,12 +199,29 @@ impl Rete {
     }
 
     /// Put token `t` into `node`'s memory under `key`; link the node to its alpha memory
-    /// if the memory was empty.
-    pub(crate) fn mem_insert(&mut self, node: u32, t: u32, key: &Key) {
-        let b = match self.nodes[node].single {
-            NONE => self.bucket_for(node, key),
-            b => b,
+    /// if the memory was empty. A memory that could be hashed stays a plain list (no hash
+    /// probe per token, no bucket per key) while it holds few tokens, and is hashed for
+    /// good when it grows past the threshold.
+    pub(crate) fn mem_insert(&mut self, node: u32, t: u32, key: &Key, wm: &WorkingMemory) {
+        let n = &self.nodes[node];
+        let b = if n.single == NONE {
+            self.bucket_for(node, key)
+        } else if n.mask() == 0 || n.count < self.hash_at {
+            n.single
+        } else {
+            self.hash_memory(node, wm);
+            self.bucket_for(node, key)
         };
+        self.push_token(node, b, t);
+        let n = &mut self.nodes[node];
+        n.count += 1;
+        if n.count == 1 && n.spec().is_some() {
+            self.link(node);
+        }
+    }
+
+    /// Put token `t` at the head of bucket `b` of `node`'s memory (counts untouched).
+    fn push_token(&mut self, node: u32, b: u32, t: u32) {
         let head = self.buckets[b].head;
         if head == NONE && self.nodes[node].single != b {
             self.empty_buckets -= 1;
@@ -218,11 +237,48 @@ impl Rete {
         }
         self.buckets[b].head = t;
         self.buckets[b].len += 1;
-        let n = &mut self.nodes[node];
-        n.count += 1;
-        if n.count == 1 && n.spec().is_some() {
-            self.link(node);
+    }
+
+    /// Turn `node`'s plain-list memory into a hashed one: each token goes to the bucket
+    /// of its key (found by walking up once), in the list's order.
+    fn hash_memory(&mut self, node: u32, wm: &WorkingMemory) {
+        let single = self.nodes[node].single;
+        let mut toks = Vec::with_capacity(self.buckets[single].len as usize);
+        let mut t = self.buckets[single].head;
+        while t != NONE {
+            toks.push(t);
+            t = self.toks.pool[t].mem_next;
         }
+        self.buckets.free(single);
+        let n = &mut self.nodes[node];
+        n.single = NONE;
+        n.first_bucket = NONE;
+        // Oldest first, so each bucket keeps the list's newest-first order.
+        for &t in toks.iter().rev() {
+            let key = self.left_key(node, t, wm);
+            let b = self.bucket_for(node, &key);
+            self.push_token(node, b, t);
+        }
+    }
+
+    /// For a right activation of `node` by a WME with fields `f`: while the node's memory
+    /// is a plain list of tokens with any keys, the key a token must have to join; `None`
+    /// when the bucket found holds only such tokens.
+    #[inline]
+    pub(crate) fn list_key(&self, node: u32, f: &[Symbol; 3]) -> Option<Key> {
+        let n = &self.nodes[node];
+        let mask = n.mask();
+        if n.single == NONE || mask == 0 {
+            return None;
+        }
+        Some(masked(*f, mask))
+    }
+
+    /// Whether token `t` of `node` has join key `want` (from [`Rete::list_key`]): a walk up
+    /// to the bound values, as cheap as the join tests' for the few tokens of a list.
+    #[inline]
+    pub(crate) fn has_key(&self, node: u32, t: u32, want: &Key, wm: &WorkingMemory) -> bool {
+        self.left_key(node, t, wm) == *want
     }
 
     fn bucket_for(&mut self, node: u32, key: &Key) -> u32 {

@@ -241,7 +241,7 @@ impl Rete {
         let c = compile_pattern(b, p, depth, negated, later, deferred);
         let amem = self
             .alpha
-            .acquire(c.spec, Rete::live_wmes(&self.known, cx), cx.syms);
+            .acquire(c.spec, Rete::live_wmes(&self.known, cx), cx.syms, cx.wm);
         let index = self.alpha.acquire_index(amem, c.mask, cx.wm);
         let spec = JoinSpec {
             amem,
@@ -301,18 +301,14 @@ impl Rete {
         depth: u16,
         child: bool,
     ) -> u32 {
-        let hashed = matches!(&kind, Kind::Join(s) | Kind::Neg(s) if s.mask != 0);
-        let single = if hashed {
-            NONE
-        } else {
-            self.buckets.alloc(super::beta::BBucket {
-                key: [super::alpha::PAD; 3],
-                head: NONE,
-                len: 0,
-                next: NONE,
-                prev: NONE,
-            })
-        };
+        // Every memory starts as one list (a hashed one only becomes hashed as it grows).
+        let single = self.buckets.alloc(super::beta::BBucket {
+            key: [super::alpha::PAD; 3],
+            head: NONE,
+            len: 0,
+            next: NONE,
+            prev: NONE,
+        });
         let n = self.nodes.alloc(Node {
             kind,
             parent,

@@ -5,7 +5,7 @@
 //! result counts, alpha-memory contents) and reports the first disagreement.
 
 use super::Ctx;
-use super::alpha::fields;
+use super::alpha::{fields, masked};
 use super::beta::Kind;
 use super::network::Rete;
 use super::store::NONE;
@@ -35,6 +35,37 @@ impl Rete {
             for &t in &toks {
                 self.check_token(n, t, ctx)?;
             }
+            self.check_memory_form(n, &toks, ctx)?;
+        }
+        Ok(())
+    }
+
+    /// A memory is one list (for good without a join key; while it is small with one) or
+    /// hashed: then every token sits in the bucket of its own key.
+    fn check_memory_form(&self, n: u32, toks: &[u32], ctx: &Ctx) -> Result<(), String> {
+        let node = &self.nodes[n];
+        let mask = node.mask();
+        if node.single != NONE {
+            if toks
+                .iter()
+                .any(|&t| self.toks.pool[t].bucket != node.single)
+            {
+                return Err(format!("node {n}: a token outside its one list"));
+            }
+            if mask != 0 && node.count > self.hash_at {
+                return Err(format!(
+                    "node {n}: a list of {} tokens, past the hash threshold {}",
+                    node.count, self.hash_at
+                ));
+            }
+            return Ok(());
+        }
+        for &t in toks {
+            let key = self.left_key(n, t, ctx.wm);
+            let b = self.toks.pool[t].bucket;
+            if mask == 0 || self.left.get(n, mask, &key) != Some(b) || self.buckets[b].key != key {
+                return Err(format!("node {n}: token {t} not in the bucket of its key"));
+            }
         }
         Ok(())
     }
@@ -60,6 +91,43 @@ impl Rete {
                     "alpha memory {a}: count {} list {n} expected {expect}",
                     amem.count
                 ));
+            }
+            if !amem.hashed && amem.count > self.alpha.hash_at {
+                return Err(format!("alpha memory {a}: {n} WMEs, not hashed"));
+            }
+            // Each hashed index holds every WME once, in the bucket of its key, once the
+            // memory is hashed; none before.
+            let mut e = self.alpha.buckets[all].head;
+            while e != NONE {
+                let w = self.alpha.entries[e].wme;
+                let f = fields(ctx.wm.wme(WmeId(w)));
+                for &ix in &amem.indexes[1..] {
+                    let mask = self.alpha.indexes[ix].mask;
+                    let mut found = Vec::new();
+                    let mut x = self.alpha.wme_entries[w as usize];
+                    while x != NONE {
+                        if self.alpha.entries[x].index == ix {
+                            found.push(self.alpha.entries[x].bucket);
+                        }
+                        x = self.alpha.entries[x].next_of_wme;
+                    }
+                    let want = if amem.hashed {
+                        vec![
+                            self.alpha
+                                .map
+                                .get(ix, mask, &masked(f, mask))
+                                .unwrap_or(NONE),
+                        ]
+                    } else {
+                        Vec::new()
+                    };
+                    if found != want {
+                        return Err(format!(
+                            "alpha memory {a} index {ix}: WME {w} filed {found:?}, expected {want:?}"
+                        ));
+                    }
+                }
+                e = self.alpha.entries[e].next;
             }
         }
         Ok(())

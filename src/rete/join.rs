@@ -24,14 +24,20 @@ impl Rete {
             .all(|bt| bt.holds(f, self.loc_value(t, n.depth, bt.loc, cx.wm), cx.syms))
     }
 
-    /// The alpha-side bucket of join or negative `node` for key `key`.
+    /// The alpha-side bucket of join or negative `node` for key `key`, and the fields its
+    /// WMEs must still be checked on (0: none; the join's mask while the alpha memory is a
+    /// plain list, not yet hashed).
     #[inline]
-    pub(crate) fn right_bucket(&self, node: u32, key: &Key) -> Option<u32> {
+    pub(crate) fn right_bucket(&self, node: u32, key: &Key) -> Option<(u32, u8)> {
         let s = self.nodes[node].spec()?;
-        if self.alpha.amems[s.amem].count == 0 {
+        let amem = &self.alpha.amems[s.amem];
+        if amem.count == 0 {
             return None;
         }
-        self.alpha.bucket(s.index, key)
+        if s.mask != 0 && !amem.hashed {
+            return Some((self.alpha.indexes[amem.indexes[0]].all, s.mask));
+        }
+        self.alpha.bucket(s.index, key).map(|b| (b, 0))
     }
 
     /// The left-memory bucket of `node` for a WME with fields `f`.
@@ -51,8 +57,8 @@ impl Rete {
     /// block its owner meanwhile, which Soar's order makes visible, so it is built.
     pub(crate) fn join_left(&mut self, node: u32, t: u32, cx: &Ctx) {
         let key = self.left_key(node, t, cx.wm);
-        self.mem_insert(node, t, &key);
-        let Some(b) = self.right_bucket(node, &key) else {
+        self.mem_insert(node, t, &key, cx.wm);
+        let Some((b, filter)) = self.right_bucket(node, &key) else {
             return;
         };
         let skip_doomed = !self.nodes[node].in_subnetwork;
@@ -60,10 +66,11 @@ impl Rete {
         while e != NONE {
             let next = self.alpha.entries[e].next;
             let w = self.alpha.entries[e].wme;
-            if !(skip_doomed && self.doomed[w as usize])
-                && self.join_tests(node, t, &fields(cx.wm.wme(WmeId(w))), cx)
-            {
-                self.emit_children(node, t, w, cx);
+            if !(skip_doomed && self.doomed[w as usize]) {
+                let f = fields(cx.wm.wme(WmeId(w)));
+                if (filter == 0 || masked(f, filter) == key) && self.join_tests(node, t, &f, cx) {
+                    self.emit_children(node, t, w, cx);
+                }
             }
             e = next;
         }
@@ -77,12 +84,16 @@ impl Rete {
             return;
         };
         let skip_doomed = !self.nodes[node].in_subnetwork;
+        let want = self.list_key(node, f);
         let mut t = self.buckets[b].head;
         while t != NONE {
             let next = self.toks.pool[t].mem_next;
             let epoch = self.toks.pool[t].epoch;
             if epoch != self.epoch
                 && !(skip_doomed && epoch == DOOMED)
+                && want
+                    .as_ref()
+                    .is_none_or(|k| self.has_key(node, t, k, cx.wm))
                 && self.join_tests(node, t, f, cx)
             {
                 self.emit_children(node, t, w, cx);
@@ -99,14 +110,17 @@ impl Rete {
         for t in self.memory(parent) {
             if is_join {
                 let key = self.left_key(parent, t, cx.wm);
-                let Some(b) = self.right_bucket(parent, &key) else {
+                let Some((b, filter)) = self.right_bucket(parent, &key) else {
                     continue;
                 };
                 let mut e = self.alpha.buckets[b].head;
                 while e != NONE {
                     let next = self.alpha.entries[e].next;
                     let w = self.alpha.entries[e].wme;
-                    if self.join_tests(parent, t, &fields(cx.wm.wme(WmeId(w))), cx) {
+                    let f = fields(cx.wm.wme(WmeId(w)));
+                    if (filter == 0 || masked(f, filter) == key)
+                        && self.join_tests(parent, t, &f, cx)
+                    {
                         self.activate(child, t, w, cx);
                     }
                     e = next;

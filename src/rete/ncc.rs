@@ -19,7 +19,7 @@ use super::token::DYING;
 impl Rete {
     /// A token arrives at NCC `node`: run the subnetwork, then pass it on if unblocked.
     pub(crate) fn ncc_left(&mut self, node: u32, t: u32, cx: &Ctx) {
-        self.mem_insert(node, t, &[PAD; 3]);
+        self.mem_insert(node, t, &[PAD; 3], cx.wm);
         let Kind::Ncc { entry, .. } = self.nodes[node].kind else {
             return;
         };
@@ -40,7 +40,7 @@ impl Rete {
 
     /// A result arrives at partner `node`: its owner is blocked.
     pub(crate) fn partner_left(&mut self, node: u32, t: u32, cx: &Ctx) {
-        self.mem_insert(node, t, &[PAD; 3]);
+        self.mem_insert(node, t, &[PAD; 3], cx.wm);
         let (owner, ncc) = self.owner_of(node, t);
         self.toks.pool[owner].count += 1;
         if self.toks.pool[owner].count == 1 {

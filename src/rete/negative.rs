@@ -6,7 +6,7 @@
 //! same lookup and tests tell which tokens it was blocking.
 
 use super::Ctx;
-use super::alpha::fields;
+use super::alpha::{fields, masked};
 use super::network::Rete;
 use super::store::NONE;
 use crate::wm::{Symbol, WmeId};
@@ -15,13 +15,14 @@ impl Rete {
     /// A token arrives at negative `node`: count its blockers; pass it on if none.
     pub(crate) fn neg_left(&mut self, node: u32, t: u32, cx: &Ctx) {
         let key = self.left_key(node, t, cx.wm);
-        self.mem_insert(node, t, &key);
+        self.mem_insert(node, t, &key, cx.wm);
         let mut count = 0;
-        if let Some(b) = self.right_bucket(node, &key) {
+        if let Some((b, filter)) = self.right_bucket(node, &key) {
             let mut e = self.alpha.buckets[b].head;
             while e != NONE {
                 let w = self.alpha.entries[e].wme;
-                if self.join_tests(node, t, &fields(cx.wm.wme(WmeId(w))), cx) {
+                let f = fields(cx.wm.wme(WmeId(w)));
+                if (filter == 0 || masked(f, filter) == key) && self.join_tests(node, t, &f, cx) {
                     count += 1;
                 }
                 e = self.alpha.entries[e].next;
@@ -39,10 +40,16 @@ impl Rete {
         let Some(b) = self.left_bucket(node, f) else {
             return;
         };
+        let want = self.list_key(node, f);
         let mut t = self.buckets[b].head;
         while t != NONE {
             let next = self.toks.pool[t].mem_next;
-            if self.toks.pool[t].epoch != self.epoch && self.join_tests(node, t, f, cx) {
+            if self.toks.pool[t].epoch != self.epoch
+                && want
+                    .as_ref()
+                    .is_none_or(|k| self.has_key(node, t, k, cx.wm))
+                && self.join_tests(node, t, f, cx)
+            {
                 self.toks.pool[t].count += 1;
                 if self.toks.pool[t].count == 1 {
                     self.delete_children(t, cx);
@@ -58,10 +65,16 @@ impl Rete {
         let Some(b) = self.left_bucket(node, f) else {
             return;
         };
+        let want = self.list_key(node, f);
         let mut t = self.buckets[b].head;
         while t != NONE {
             let next = self.toks.pool[t].mem_next;
-            if self.toks.pool[t].epoch != self.epoch && self.join_tests(node, t, f, cx) {
+            if self.toks.pool[t].epoch != self.epoch
+                && want
+                    .as_ref()
+                    .is_none_or(|k| self.has_key(node, t, k, cx.wm))
+                && self.join_tests(node, t, f, cx)
+            {
                 self.toks.pool[t].count -= 1;
                 if self.toks.pool[t].count == 0 {
                     self.emit_children(node, t, NONE, cx);

@@ -90,6 +90,9 @@ pub struct Rete {
     pub(crate) epoch: u32,
     pub(crate) counters: Counters,
     pub(crate) canonical: bool,
+    /// A join or negative node's memory is hashed on its key once it holds this many
+    /// tokens; below, it is one list.
+    pub(crate) hash_at: u32,
     /// Declared number of values per attribute (`multi-attributes`), for join ordering.
     pub(crate) multi: FxMap<crate::wm::Symbol, u32>,
     scratch_amems: Vec<u32>,
@@ -97,6 +100,9 @@ pub struct Rete {
     /// The walk over a doomed WME's tokens ([`Matcher::will_remove`]).
     scratch_tokens: Vec<u32>,
 }
+
+/// See [`Rete::set_hash_threshold`].
+const DEFAULT_HASH_AT: u32 = 8;
 
 impl Default for Rete {
     fn default() -> Self {
@@ -108,7 +114,7 @@ impl Rete {
     /// An empty network.
     pub fn new() -> Rete {
         Rete {
-            alpha: AlphaNet::default(),
+            alpha: AlphaNet::with_hash_threshold(DEFAULT_HASH_AT),
             nodes: Slots::default(),
             toks: Tokens::default(),
             buckets: Pool::default(),
@@ -123,6 +129,7 @@ impl Rete {
             epoch: 1,
             counters: Counters::default(),
             canonical: true,
+            hash_at: DEFAULT_HASH_AT,
             multi: FxMap::default(),
             scratch_amems: Vec::new(),
             scratch_succ: Vec::new(),
@@ -137,6 +144,16 @@ impl Rete {
     /// deterministic (the order of activations), and a little cheaper.
     pub fn set_canonical_order(&mut self, on: bool) {
         self.canonical = on;
+    }
+
+    /// Hash a join or negative node's memory on its join key once it holds `n` tokens
+    /// (default 8; 0 hashes every memory from its first token). Below that a memory is a
+    /// single list: a few tokens are cheaper to pass over than a hash probe and a bucket
+    /// per key (an operator's identifier, a counter's value: keys that each live for one
+    /// decision). Tests set it to check both forms; it applies to memories as they grow.
+    pub fn set_hash_threshold(&mut self, n: u32) {
+        self.hash_at = n;
+        self.alpha.hash_at = n;
     }
 
     /// Declare that `attr` has about `n` values per object (Soar's `multi-attributes`):
@@ -212,7 +229,7 @@ impl Rete {
         let mut amems = std::mem::take(&mut self.scratch_amems);
         let mut succ = std::mem::take(&mut self.scratch_succ);
         amems.clear();
-        self.alpha.add_wme(w, &wme, cx.syms, &mut amems);
+        self.alpha.add_wme(w, &wme, cx.syms, cx.wm, &mut amems);
         let f = fields(&wme);
         for &a in &amems {
             self.successors(a, &mut succ);

@@ -16,8 +16,8 @@ use std::cmp::Ordering;
 
 impl Rete {
     /// A token arrives at production node `node`: a new instantiation.
-    pub(crate) fn prod_left(&mut self, node: u32, t: u32, _cx: &Ctx) {
-        self.mem_insert(node, t, &[PAD; 3]);
+    pub(crate) fn prod_left(&mut self, node: u32, t: u32, cx: &Ctx) {
+        self.mem_insert(node, t, &[PAD; 3], cx.wm);
         self.record(node, t, true);
     }
 
