@@ -9,7 +9,8 @@
 
 use cognicell::rete::naive::NaiveMatcher;
 use cognicell::rete::{
-    Cond, Ctx, MatchChange, Matcher, Operand, Pattern, Rel, Rete, Rule, RuleId, Test, Token,
+    Cond, Ctx, MatchChange, MatchId, Matcher, Operand, Pattern, Rel, Rete, Rule, RuleId, Test,
+    Token,
 };
 use cognicell::wm::{Symbol, Symbols, WmeId, WorkingMemory};
 use proptest::prelude::*;
@@ -297,7 +298,10 @@ struct Harness {
     rete: Rete,
     naive: NaiveMatcher,
     rules: Vec<RuleId>,
-    implied: BTreeMap<RuleId, BTreeSet<Token>>,
+    /// The RETE's match sets as its changes imply them, with the name of each match.
+    implied: BTreeMap<RuleId, BTreeMap<Token, MatchId>>,
+    /// Every match name the RETE has given.
+    named: BTreeSet<MatchId>,
     names: usize,
 }
 
@@ -311,6 +315,7 @@ impl Harness {
             naive: NaiveMatcher::new(),
             rules: Vec::new(),
             implied: BTreeMap::new(),
+            named: BTreeSet::new(),
             names: 0,
         }
     }
@@ -374,16 +379,21 @@ impl Harness {
         let (mut a, mut b) = (Vec::new(), Vec::new());
         self.rete.take_changes(&mut a);
         self.naive.take_changes(&mut b);
-        prop_assert_eq!(&a, &b, "changes differ");
+        prop_assert_eq!(content(&a), content(&b), "changes differ");
         for c in &a {
             match c {
-                MatchChange::Assert { rule, token } => {
-                    let fresh = self.implied.entry(*rule).or_default().insert(token.clone());
-                    prop_assert!(fresh, "asserted twice: {:?}", c);
+                MatchChange::Assert { rule, token, id } => {
+                    prop_assert!(self.named.insert(*id), "a match name given twice: {:?}", c);
+                    let old = self
+                        .implied
+                        .entry(*rule)
+                        .or_default()
+                        .insert(token.clone(), *id);
+                    prop_assert!(old.is_none(), "asserted twice: {:?}", c);
                 }
-                MatchChange::Retract { rule, token } => {
+                MatchChange::Retract { rule, token, id } => {
                     let was = self.implied.entry(*rule).or_default().remove(token);
-                    prop_assert!(was, "retracted without assert: {:?}", c);
+                    prop_assert_eq!(was, Some(*id), "retracted under another name: {:?}", c);
                 }
             }
         }
@@ -396,7 +406,7 @@ impl Harness {
             let implied: Vec<Token> = self
                 .implied
                 .get(&r)
-                .map(|s| s.iter().cloned().collect())
+                .map(|s| s.keys().cloned().collect())
                 .unwrap_or_default();
             prop_assert_eq!(
                 &x,
@@ -571,15 +581,18 @@ fn less_left_out(
 ) -> Result<(), TestCaseError> {
     let mut j = 0;
     for c in plain {
-        if told.get(j) == Some(c) {
+        if told.get(j).map(|t| t.content()) == Some(c.content()) {
             j += 1;
             continue;
         }
         match c {
-            MatchChange::Assert { rule, token } if token.wmes.iter().any(|w| gone.contains(w)) => {
+            MatchChange::Assert { rule, token, .. }
+                if token.wmes.iter().any(|w| gone.contains(w)) =>
+            {
                 left_out.insert((*rule, token.clone()));
             }
-            MatchChange::Retract { rule, token } if left_out.remove(&(*rule, token.clone())) => {}
+            MatchChange::Retract { rule, token, .. }
+                if left_out.remove(&(*rule, token.clone())) => {}
             _ => {
                 return Err(TestCaseError::fail(format!(
                     "the told run left out {c:?}\n plain: {plain:?}\n told: {told:?}"
@@ -639,4 +652,9 @@ proptest! {
             run.phase(p)?;
         }
     }
+}
+
+/// What two matchers must agree on in a list of changes (each names its matches its own way).
+fn content(cs: &[MatchChange]) -> Vec<(bool, RuleId, &Token)> {
+    cs.iter().map(|c| c.content()).collect()
 }

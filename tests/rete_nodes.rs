@@ -93,7 +93,11 @@ impl World {
         let (mut a, mut b) = (Vec::new(), Vec::new());
         self.rete.take_changes(&mut a);
         self.naive.take_changes(&mut b);
-        assert_eq!(a, b, "RETE and naive report different changes");
+        assert_eq!(
+            content(&a),
+            content(&b),
+            "RETE and naive report different changes"
+        );
         a
     }
 
@@ -560,4 +564,9 @@ fn emptied_buckets_are_reused_then_swept() {
     );
     let x = w.add("X1", "a", "7");
     assert_eq!(w.matches(r), vec![vec![x, y]]);
+}
+
+/// What two matchers must agree on in a list of changes (each names its matches its own way).
+fn content(cs: &[MatchChange]) -> Vec<(bool, RuleId, &Token)> {
+    cs.iter().map(|c| c.content()).collect()
 }

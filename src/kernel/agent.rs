@@ -10,13 +10,13 @@
 
 use super::exploration::Exploration;
 pub(super) use super::pending::Pending;
-use super::pending::{MatchKey, PendingQueue};
+use super::pending::PendingQueue;
 use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, non_context_values};
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
 use crate::lang::ast;
 use crate::rete::store::FxMap;
-use crate::rete::{Ctx, MatchChange, Matcher, RuleId, Token};
+use crate::rete::{Ctx, MatchChange, MatchId, Matcher, RuleId, Token};
 use crate::trace::{Event, Tracer};
 use crate::wm::{Symbol, Symbols, WmeId, WorkingMemory};
 use rand::SeedableRng;
@@ -125,11 +125,10 @@ pub enum StopReason {
 #[derive(Clone, Debug)]
 pub(super) struct Inst {
     pub(super) prod: usize,
-    pub(super) rule: RuleId,
     pub(super) token: Box<[WmeId]>,
-    /// The token's timetags: unlike WME indices they are never reused, so they name
-    /// the instantiation for as long as it lives.
-    pub(super) key: MatchKey,
+    /// The matcher's name for its match (never reused, unlike WME slots, so it names the
+    /// instantiation for as long as it lives); `None` for a justification.
+    pub(super) id: Option<MatchId>,
     pub(super) level: u32,
     pub(super) prefs: Vec<PrefId>,
     pub(super) o: bool,
@@ -194,7 +193,7 @@ pub struct Agent {
     pub(super) by_rule: FxMap<RuleId, usize>,
     pub(super) by_name: FxMap<String, usize>,
     pub(super) insts: FxMap<u64, Inst>,
-    pub(super) inst_by_token: FxMap<(RuleId, MatchKey), u64>,
+    pub(super) inst_by_match: FxMap<MatchId, u64>,
     pub(super) next_inst: u64,
     pub(super) pending: PendingQueue,
     pub(super) retractions: Vec<(u64, u32)>,
@@ -291,7 +290,7 @@ impl Agent {
             by_rule: FxMap::default(),
             by_name: FxMap::default(),
             insts: FxMap::default(),
-            inst_by_token: FxMap::default(),
+            inst_by_match: FxMap::default(),
             next_inst: 1,
             pending: PendingQueue::default(),
             retractions: Vec::new(),
@@ -829,26 +828,24 @@ impl Agent {
         });
         for c in changes.drain(..) {
             match c {
-                MatchChange::Assert { rule, token } => {
+                MatchChange::Assert { rule, token, id } => {
                     let Some(&prod) = self.by_rule.get(&rule) else {
                         continue;
                     };
                     let level = self.match_level(&token.wmes);
                     let o = self.classify(prod, rule, &token);
-                    let key = self.timetags(&token.wmes);
                     self.pending.push(Pending {
                         rule,
                         token: token.wmes,
-                        key,
+                        id,
                         level,
                         o,
                     });
                 }
-                MatchChange::Retract { rule, token } => {
-                    let key = self.timetags(&token.wmes);
-                    if let Some(pos) = self.pending.find(rule, &key) {
+                MatchChange::Retract { id, .. } => {
+                    if let Some(pos) = self.pending.find(id) {
                         self.pending.take(pos);
-                    } else if let Some(&k) = self.inst_by_token.get(&(rule, key)) {
+                    } else if let Some(&k) = self.inst_by_match.get(&id) {
                         let level = self.retraction_level(k);
                         self.retractions.push((k, level));
                     }
@@ -866,11 +863,6 @@ impl Agent {
             Some(g) if g.id == i.goal => i.level,
             _ => 0,
         }
-    }
-
-    /// The timetags of a token's WMEs (all live while the token is reported).
-    fn timetags(&self, wmes: &[WmeId]) -> MatchKey {
-        wmes.iter().map(|w| self.wm.wme(*w).timetag).collect()
     }
 
     /// The position of a rule's production in load order.
@@ -1096,7 +1088,7 @@ impl Agent {
         let mut prod = prod;
         prod.firings += 1;
         self.prods[prod_idx] = Some(prod);
-        self.inst_by_token.insert((p.rule, p.key.clone()), key);
+        self.inst_by_match.insert(p.id, key);
         let level = p.level;
         let goal = self
             .goals
@@ -1109,9 +1101,8 @@ impl Agent {
             key,
             Inst {
                 prod: prod_idx,
-                rule: p.rule,
                 token: p.token,
-                key: p.key,
+                id: Some(p.id),
                 level,
                 prefs: made,
                 o: p.o,
@@ -1177,8 +1168,8 @@ impl Agent {
         let Some(inst) = self.insts.remove(&key) else {
             return;
         };
-        if inst.prod != super::results::JUSTIFICATION {
-            self.inst_by_token.remove(&(inst.rule, inst.key));
+        if let Some(id) = inst.id {
+            self.inst_by_match.remove(&id);
         }
         // Soar traces a retraction only when it takes an i-supported preference away.
         let retracts_some = inst.prefs.iter().any(|pid| {

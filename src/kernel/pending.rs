@@ -4,12 +4,12 @@
 //! Matches fire newest first within a goal; a match the matcher retracts before it fires
 //! leaves the queue. Both must be cheap when hundreds of matches wait at once (Manners
 //! proposes an operator per candidate seating): the queue keeps matches in arrival order
-//! with holes where some left, finds a match by a hash of its rule and timetags through a
-//! chain of same-hash entries, and counts the waiting matches per goal level and support,
+//! with holes where some left, finds a match by the name the matcher gave it (one probe:
+//! names are never reused), and counts the waiting matches per goal level and support,
 //! so that "is there activity at this level" is a lookup, not a scan.
 
-use crate::rete::RuleId;
 use crate::rete::store::FxMap;
+use crate::rete::{MatchId, RuleId};
 use crate::wm::WmeId;
 
 /// A match waiting to fire.
@@ -17,24 +17,18 @@ use crate::wm::WmeId;
 pub(super) struct Pending {
     pub(super) rule: RuleId,
     pub(super) token: Box<[WmeId]>,
-    /// The token's timetags, which name the instantiation it becomes.
-    pub(super) key: MatchKey,
+    /// The matcher's name for the match, which names the instantiation it becomes.
+    pub(super) id: MatchId,
     pub(super) level: u32,
     pub(super) o: bool,
 }
-
-/// No entry.
-const NONE: u32 = u32::MAX;
 
 /// Waiting matches, oldest first, with holes.
 #[derive(Default)]
 pub(super) struct PendingQueue {
     items: Vec<Option<Pending>>,
-    /// Per item, the previous item with the same hash (`NONE` ends the chain).
-    older_same_hash: Vec<u32>,
-    hashes: Vec<u64>,
-    /// The newest item with each hash.
-    newest: FxMap<u64, u32>,
+    /// Where each waiting match is.
+    at: FxMap<MatchId, u32>,
     /// Waiting matches per goal level: `[i-supported, o-supported]`.
     per_level: Vec<[u32; 2]>,
     live: usize,
@@ -44,43 +38,26 @@ impl PendingQueue {
     /// Queue a match.
     pub(super) fn push(&mut self, p: Pending) {
         self.compact_if_sparse();
-        let h = match_hash(p.rule, &p.key);
-        let i = self.items.len() as u32;
-        let older = self.newest.insert(h, i).unwrap_or(NONE);
+        self.at.insert(p.id, self.items.len() as u32);
         self.count(p.level, p.o, true);
         self.items.push(Some(p));
-        self.older_same_hash.push(older);
-        self.hashes.push(h);
         self.live += 1;
     }
 
-    /// The position of the waiting match of `rule` with timetags `key`, newest first.
-    pub(super) fn find(&self, rule: RuleId, key: &[u64]) -> Option<usize> {
-        let h = match_hash(rule, key);
-        let mut i = *self.newest.get(&h)?;
-        while i != NONE {
-            if let Some(p) = &self.items[i as usize]
-                && p.rule == rule
-                && *p.key == *key
-            {
-                return Some(i as usize);
-            }
-            i = self.older_same_hash[i as usize];
-        }
-        None
+    /// The position of the waiting match named `id`.
+    pub(super) fn find(&self, id: MatchId) -> Option<usize> {
+        self.at.get(&id).map(|&i| i as usize)
     }
 
     /// Take the match at position `i` out of the queue (positions of the others stay).
     pub(super) fn take(&mut self, i: usize) -> Pending {
         let p = self.items[i].take().expect("a waiting match");
+        self.at.remove(&p.id);
         self.count(p.level, p.o, false);
         self.live -= 1;
         if self.live == 0 && i + 1 == self.items.len() {
             // The usual case: the queue ran dry from its newest end. Start afresh.
             self.items.clear();
-            self.older_same_hash.clear();
-            self.hashes.clear();
-            self.newest.clear();
         }
         p
     }
@@ -123,40 +100,22 @@ impl PendingQueue {
             return;
         }
         let items = std::mem::take(&mut self.items);
-        let hashes = std::mem::take(&mut self.hashes);
-        self.older_same_hash.clear();
-        self.newest.clear();
-        for (p, h) in items.into_iter().zip(hashes) {
-            if let Some(p) = p {
-                let i = self.items.len() as u32;
-                let older = self.newest.insert(h, i).unwrap_or(NONE);
-                self.items.push(Some(p));
-                self.older_same_hash.push(older);
-                self.hashes.push(h);
-            }
+        for p in items.into_iter().flatten() {
+            self.at.insert(p.id, self.items.len() as u32);
+            self.items.push(Some(p));
         }
     }
-}
-
-/// A hash of a match: its rule and its WMEs' timetags.
-/// A match's timetags, shared by its pending entry, its instantiation and the index
-/// from matches to instantiations (a count bump where a copy would allocate).
-pub(super) type MatchKey = std::rc::Rc<[u64]>;
-
-pub(super) fn match_hash(rule: RuleId, key: &[u64]) -> u64 {
-    use std::hash::{BuildHasher, BuildHasherDefault};
-    BuildHasherDefault::<crate::rete::store::FxHasher>::default().hash_one((rule, key))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn m(rule: u32, key: &[u64], level: u32, o: bool) -> Pending {
+    fn m(rule: u32, id: u64, level: u32, o: bool) -> Pending {
         Pending {
             rule: RuleId(rule),
             token: Box::new([]),
-            key: key.into(),
+            id: MatchId(id),
             level,
             o,
         }
@@ -166,49 +125,50 @@ mod tests {
     fn finds_takes_and_counts_through_compaction() {
         let mut q = PendingQueue::default();
         for k in 0..200u64 {
-            q.push(m(
-                (k % 3) as u32,
-                &[k, k + 1],
-                1 + (k % 2) as u32,
-                k % 5 == 0,
-            ));
+            q.push(m((k % 3) as u32, k, 1 + (k % 2) as u32, k % 5 == 0));
         }
         assert!(q.waiting(1, false) && q.waiting(2, false) && q.waiting(1, true));
         // Take every match but those with k % 7 == 0, then push more (compacts).
         for k in 0..200u64 {
             if k % 7 != 0 {
-                let i = q.find(RuleId((k % 3) as u32), &[k, k + 1]).expect("found");
+                let i = q.find(MatchId(k)).expect("found");
                 let p = q.take(i);
-                assert_eq!(*p.key, [k, k + 1]);
+                assert_eq!(p.id, MatchId(k));
             }
         }
-        assert!(q.find(RuleId(1), &[1, 2]).is_none());
-        q.push(m(9, &[1, 2], 3, true));
+        assert!(q.find(MatchId(1)).is_none());
+        q.push(m(9, 1000, 3, true));
         assert!(q.end() < 200, "holes closed");
         for k in (0..200u64).filter(|k| k % 7 == 0) {
-            let i = q.find(RuleId((k % 3) as u32), &[k, k + 1]).expect("kept");
-            assert_eq!(q.get(i).map(|p| p.key[0]), Some(k));
+            let i = q.find(MatchId(k)).expect("kept");
+            assert_eq!(q.get(i).map(|p| p.id), Some(MatchId(k)));
         }
         // The order of the kept ones is arrival order.
         let order: Vec<u64> = (0..q.end())
             .filter_map(|i| q.get(i))
-            .map(|p| p.key[0])
+            .map(|p| p.id.0)
             .collect();
-        assert!(order[..order.len() - 1].windows(2).all(|w| w[0] < w[1]));
-        assert_eq!(order.last(), Some(&1));
+        assert!(order.windows(2).all(|w| w[0] < w[1]));
+        assert_eq!(order.last(), Some(&1000));
         assert!(q.waiting(3, true) && !q.waiting(3, false));
         assert_eq!(q.live, order.len());
     }
 
     #[test]
-    fn same_rule_and_key_twice_finds_the_newest() {
+    fn running_dry_starts_afresh_and_names_still_resolve() {
         let mut q = PendingQueue::default();
-        q.push(m(1, &[5], 1, false));
-        q.push(m(1, &[5], 2, false));
-        let i = q.find(RuleId(1), &[5]).expect("found");
-        assert_eq!(q.take(i).level, 2);
-        let j = q.find(RuleId(1), &[5]).expect("older");
-        assert_eq!(q.take(j).level, 1);
-        assert!(q.find(RuleId(1), &[5]).is_none() && q.live == 0);
+        q.push(m(1, 5, 1, false));
+        q.push(m(1, 6, 2, false));
+        let i = q.find(MatchId(5)).expect("older");
+        assert_eq!(q.take(i).level, 1);
+        assert!(
+            q.find(MatchId(5)).is_none() && q.end() == 2,
+            "a hole, not a shift"
+        );
+        let j = q.find(MatchId(6)).expect("newer");
+        assert_eq!(q.take(j).level, 2);
+        assert!(q.find(MatchId(6)).is_none() && q.live == 0 && q.end() == 0);
+        q.push(m(2, 7, 1, true));
+        assert_eq!(q.find(MatchId(7)), Some(0));
     }
 }

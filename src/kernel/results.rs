@@ -21,7 +21,6 @@
 use super::agent::{Agent, Inst};
 use super::prefs::{InstId, Pref, PrefId};
 use super::production::PrefType;
-use crate::rete::RuleId;
 use crate::rete::cond::{Cond as RCond, Operand, Pattern, Test};
 use crate::rete::naive::field_ok;
 use crate::wm::{Symbol, WmeId};
@@ -511,7 +510,7 @@ impl Agent {
             }
         }
         let token: Box<[WmeId]> = grounds.iter().map(|c| c.wme).collect();
-        let tts: super::pending::MatchKey = grounds.iter().map(|c| c.timetag).collect();
+        let tts: Vec<u64> = grounds.iter().map(|c| c.timetag).collect();
         self.insert_record(
             jkey,
             Record {
@@ -550,9 +549,8 @@ impl Agent {
             jkey,
             Inst {
                 prod: JUSTIFICATION,
-                rule: RuleId(u32::MAX),
                 token,
-                key: tts,
+                id: None,
                 level: jlevel,
                 prefs: clones,
                 o,

@@ -48,6 +48,12 @@ pub struct Token {
     pub wmes: Box<[WmeId]>,
 }
 
+/// The name a matcher gives a match from its assertion to its retraction. A matcher never
+/// gives one name twice, so a consumer can find what it made of a match by this alone,
+/// whatever became of the WMEs' slots meanwhile.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct MatchId(pub u64);
+
 /// A change of a rule's match set.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum MatchChange {
@@ -57,6 +63,8 @@ pub enum MatchChange {
         rule: RuleId,
         /// Its WMEs.
         token: Token,
+        /// Its name until it is retracted.
+        id: MatchId,
     },
     /// An instantiation that no longer matches.
     Retract {
@@ -64,7 +72,20 @@ pub enum MatchChange {
         rule: RuleId,
         /// Its WMEs (as they were asserted).
         token: Token,
+        /// The name it was asserted with.
+        id: MatchId,
     },
+}
+
+impl MatchChange {
+    /// The change without the matcher's name for the match: whether it asserts, the rule
+    /// and the WMEs (what two matchers must agree on).
+    pub fn content(&self) -> (bool, RuleId, &Token) {
+        match self {
+            MatchChange::Assert { rule, token, .. } => (true, *rule, token),
+            MatchChange::Retract { rule, token, .. } => (false, *rule, token),
+        }
+    }
 }
 
 /// What a matcher may read: working memory and the symbol table.

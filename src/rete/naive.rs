@@ -12,18 +12,20 @@
 //! [`field_ok`]/[`rel_holds`].
 
 use super::cond::{Cond, Operand, Pattern, Rel, Rule, Test};
-use super::{Ctx, MatchChange, Matcher, RuleId, Token};
+use super::{Ctx, MatchChange, MatchId, Matcher, RuleId, Token};
 use crate::wm::{Symbol, Symbols, Wme, WmeId, compare};
 use std::cmp::Ordering;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// The brute-force matcher.
 #[derive(Default)]
 pub struct NaiveMatcher {
     rules: Vec<Option<Rule>>,
     known: BTreeSet<WmeId>,
-    sets: Vec<BTreeSet<Box<[WmeId]>>>,
+    /// Per rule, its matches with their names.
+    sets: Vec<BTreeMap<Box<[WmeId]>, MatchId>>,
     changes: Vec<MatchChange>,
+    next_id: u64,
 }
 
 impl NaiveMatcher {
@@ -38,45 +40,61 @@ impl NaiveMatcher {
             let now: BTreeSet<Box<[WmeId]>> =
                 matches_among(rule, ctx, &self.known).into_iter().collect();
             let old = &mut self.sets[r];
-            for gone in old.difference(&now) {
+            let gone: Vec<Box<[WmeId]>> =
+                old.keys().filter(|t| !now.contains(*t)).cloned().collect();
+            for t in gone {
+                let id = old.remove(&t).expect("a live match");
                 self.changes.push(MatchChange::Retract {
                     rule: RuleId(r as u32),
-                    token: Token { wmes: gone.clone() },
+                    token: Token { wmes: t },
+                    id,
                 });
             }
-            for new in now.difference(old) {
+            for t in now {
+                if old.contains_key(&t) {
+                    continue;
+                }
+                let id = MatchId(self.next_id);
+                self.next_id += 1;
+                old.insert(t.clone(), id);
                 self.changes.push(MatchChange::Assert {
                     rule: RuleId(r as u32),
-                    token: Token { wmes: new.clone() },
+                    token: Token { wmes: t },
+                    id,
                 });
             }
-            *old = now;
         }
     }
 }
 
 impl Matcher for NaiveMatcher {
     fn add_rule(&mut self, rule: Rule, ctx: &Ctx) -> RuleId {
-        let id = RuleId(self.rules.len() as u32);
+        let rid = RuleId(self.rules.len() as u32);
         let now: BTreeSet<_> = matches_among(&rule, ctx, &self.known).into_iter().collect();
-        for t in &now {
+        let mut named = BTreeMap::new();
+        for t in now {
+            let id = MatchId(self.next_id);
+            self.next_id += 1;
             self.changes.push(MatchChange::Assert {
-                rule: id,
+                rule: rid,
                 token: Token { wmes: t.clone() },
+                id,
             });
+            named.insert(t, id);
         }
         self.rules.push(Some(rule));
-        self.sets.push(now);
-        id
+        self.sets.push(named);
+        rid
     }
 
     fn remove_rule(&mut self, id: RuleId, _ctx: &Ctx) {
         if let Some(slot) = self.rules.get_mut(id.0 as usize) {
             *slot = None;
-            for t in std::mem::take(&mut self.sets[id.0 as usize]) {
+            for (t, mid) in std::mem::take(&mut self.sets[id.0 as usize]) {
                 self.changes.push(MatchChange::Retract {
                     rule: id,
                     token: Token { wmes: t },
+                    id: mid,
                 });
             }
         }
@@ -100,7 +118,7 @@ impl Matcher for NaiveMatcher {
     fn match_set(&self, rule: RuleId) -> Vec<Token> {
         self.sets
             .get(rule.0 as usize)
-            .map(|s| s.iter().map(|w| Token { wmes: w.clone() }).collect())
+            .map(|s| s.keys().map(|w| Token { wmes: w.clone() }).collect())
             .unwrap_or_default()
     }
 }

@@ -37,7 +37,7 @@
 //! rete.add_wme(w2, &Ctx::new(&wm, &syms));
 //! let mut changes = Vec::new();
 //! rete.take_changes(&mut changes);
-//! assert!(matches!(&changes[..], [MatchChange::Assert { rule, token }]
+//! assert!(matches!(&changes[..], [MatchChange::Assert { rule, token, .. }]
 //!     if *rule == p && token.wmes[..] == [w1, w2]));
 //! assert_eq!(rete.match_set(p).len(), 1);
 //! ```
@@ -85,6 +85,10 @@ pub struct Rete {
     /// Per WME (by arena index): announced for removal ([`Matcher::will_remove`]).
     pub(crate) doomed: Vec<bool>,
     pub(crate) changes: Vec<MatchChange>,
+    /// Per token (by pool index): a production-node token's match name.
+    pub(crate) match_ids: Vec<u64>,
+    /// The next match name.
+    pub(crate) next_match_id: u64,
     /// Start of the changes of the current call (normalised when it ends).
     pub(crate) mark: usize,
     pub(crate) epoch: u32,
@@ -125,6 +129,8 @@ impl Rete {
             known: Vec::new(),
             doomed: Vec::new(),
             changes: Vec::new(),
+            match_ids: Vec::new(),
+            next_match_id: 0,
             mark: 0,
             epoch: 1,
             counters: Counters::default(),

@@ -10,14 +10,21 @@
 use super::alpha::PAD;
 use super::beta::Kind;
 use super::network::Rete;
-use super::{Ctx, MatchChange, RuleId, Token};
+use super::{Ctx, MatchChange, MatchId, RuleId, Token};
 use crate::wm::WmeId;
 use std::cmp::Ordering;
 
 impl Rete {
-    /// A token arrives at production node `node`: a new instantiation.
+    /// A token arrives at production node `node`: a new instantiation, named by the next
+    /// serial number.
     pub(crate) fn prod_left(&mut self, node: u32, t: u32, cx: &Ctx) {
         self.mem_insert(node, t, &[PAD; 3], cx.wm);
+        let i = t as usize;
+        if self.match_ids.len() <= i {
+            self.match_ids.resize(i + 1, 0);
+        }
+        self.match_ids[i] = self.next_match_id;
+        self.next_match_id += 1;
         self.record(node, t, true);
     }
 
@@ -30,10 +37,11 @@ impl Rete {
             wmes: self.token_wmes(node, t),
         };
         let rule = RuleId(rule);
+        let id = MatchId(self.match_ids[t as usize]);
         self.changes.push(if assert {
-            MatchChange::Assert { rule, token }
+            MatchChange::Assert { rule, token, id }
         } else {
-            MatchChange::Retract { rule, token }
+            MatchChange::Retract { rule, token, id }
         });
     }
 
