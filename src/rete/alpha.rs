@@ -320,13 +320,18 @@ impl AlphaNet {
         }
     }
 
-    /// Put every WME of memory `a` into its index `ix`.
+    /// Put every WME of memory `a` into its index `ix`, oldest first, so that each bucket
+    /// lists its WMEs newest first as the memory's list does (the order joins meet them in).
     fn fill_index(&mut self, a: u32, ix: u32, wm: &WorkingMemory) {
-        let mut e = self.buckets[self.indexes[self.amems[a].indexes[0]].all].head;
+        let all = self.indexes[self.amems[a].indexes[0]].all;
+        let mut wmes = Vec::with_capacity(self.buckets[all].len as usize);
+        let mut e = self.buckets[all].head;
         while e != NONE {
-            let w = WmeId(self.entries[e].wme);
-            self.insert_entry(ix, w, wm.wme(w));
+            wmes.push(WmeId(self.entries[e].wme));
             e = self.entries[e].next;
+        }
+        for &w in wmes.iter().rev() {
+            self.insert_entry(ix, w, wm.wme(w));
         }
     }
 

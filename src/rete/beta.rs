@@ -221,6 +221,7 @@ impl Rete {
     }
 
     /// Put token `t` at the head of bucket `b` of `node`'s memory (counts untouched).
+    #[inline]
     fn push_token(&mut self, node: u32, b: u32, t: u32) {
         let head = self.buckets[b].head;
         if head == NONE && self.nodes[node].single != b {
@@ -281,6 +282,7 @@ impl Rete {
         self.left_key(node, t, wm) == *want
     }
 
+    #[inline]
     fn bucket_for(&mut self, node: u32, key: &Key) -> u32 {
         let mask = self.nodes[node].mask();
         if let Some(b) = self.left.get(node, mask, key) {
