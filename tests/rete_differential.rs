@@ -419,8 +419,8 @@ impl Harness {
     }
 }
 
-/// When the RETE hashes a join or negative node's memory: from the first token, after a
-/// few (so that cases cross over while tokens are live), or at the default.
+/// When the RETE hashes a memory (beta memories and alpha indexes alike): from the first
+/// entry, after a few (so that cases cross over while entries are live), or at the default.
 fn hash_threshold() -> impl Strategy<Value = u32> {
     prop_oneof![Just(0u32), Just(1), Just(2), Just(8)]
 }

@@ -510,7 +510,9 @@ impl Agent {
             }
         }
         let token: Box<[WmeId]> = grounds.iter().map(|c| c.wme).collect();
-        let tts: Vec<u64> = grounds.iter().map(|c| c.timetag).collect();
+        for c in &grounds {
+            self.justified_by.entry(c.timetag).or_default().push(jkey);
+        }
         self.insert_record(
             jkey,
             Record {
@@ -533,9 +535,6 @@ impl Agent {
             });
             self.records.get_mut(&jkey).expect("record").refs += 1;
             clones.push(c);
-        }
-        for tt in tts.iter() {
-            self.justified_by.entry(*tt).or_default().push(jkey);
         }
         if matches {
             for n in &negs {

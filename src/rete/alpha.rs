@@ -36,6 +36,13 @@ pub(crate) fn masked(f: [Symbol; 3], mask: u8) -> Key {
     [pick(0), pick(1), pick(2)]
 }
 
+/// Whether WME fields `f` carry join key `key` on the fields in `mask` (always, for mask 0):
+/// the check a lookup in a plain, unhashed list makes for each entry.
+#[inline]
+pub(crate) fn has_key(f: &[Symbol; 3], mask: u8, key: &Key) -> bool {
+    mask == 0 || masked(*f, mask) == *key
+}
+
 /// The dispatch entry for constant fields `mask` with values `f`.
 #[inline]
 fn dispatch_key(mask: u8, acceptable: bool, f: Key) -> BucketKey {

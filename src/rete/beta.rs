@@ -275,11 +275,19 @@ impl Rete {
         Some(masked(*f, mask))
     }
 
-    /// Whether token `t` of `node` has join key `want` (from [`Rete::list_key`]): a walk up
-    /// to the bound values, as cheap as the join tests' for the few tokens of a list.
+    /// Whether token `t` of `node` may join a WME whose key [`Rete::list_key`] gave as
+    /// `want`: always when the bucket holds one key; else a walk up to the bound values, as
+    /// cheap as the join tests' for the few tokens of a list.
     #[inline]
-    pub(crate) fn has_key(&self, node: u32, t: u32, want: &Key, wm: &WorkingMemory) -> bool {
-        self.left_key(node, t, wm) == *want
+    pub(crate) fn token_has_key(
+        &self,
+        node: u32,
+        t: u32,
+        want: &Option<Key>,
+        wm: &WorkingMemory,
+    ) -> bool {
+        want.as_ref()
+            .is_none_or(|k| self.left_key(node, t, wm) == *k)
     }
 
     #[inline]

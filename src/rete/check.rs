@@ -5,7 +5,7 @@
 //! result counts, alpha-memory contents) and reports the first disagreement.
 
 use super::Ctx;
-use super::alpha::{fields, masked};
+use super::alpha::{fields, has_key, masked};
 use super::beta::Kind;
 use super::network::Rete;
 use super::store::NONE;
@@ -197,8 +197,7 @@ impl Rete {
         let mut e = self.alpha.buckets[all].head;
         while e != NONE {
             let f = fields(ctx.wm.wme(WmeId(self.alpha.entries[e].wme)));
-            let keyed = (0..3).all(|i| s.mask & (1 << i) == 0 || f[i] == key[i]);
-            if keyed && self.join_tests(n, t, &f, ctx) {
+            if has_key(&f, s.mask, &key) && self.join_tests(n, t, &f, ctx) {
                 count += 1;
             }
             e = self.alpha.entries[e].next;

@@ -5,7 +5,7 @@
 //! (relations between variables, second equalities on one field) are checked per pair.
 
 use super::Ctx;
-use super::alpha::{Key, fields, masked};
+use super::alpha::{Key, fields, has_key, masked};
 use super::beta::Kind;
 use super::network::Rete;
 use super::store::NONE;
@@ -68,7 +68,7 @@ impl Rete {
             let w = self.alpha.entries[e].wme;
             if !(skip_doomed && self.doomed[w as usize]) {
                 let f = fields(cx.wm.wme(WmeId(w)));
-                if (filter == 0 || masked(f, filter) == key) && self.join_tests(node, t, &f, cx) {
+                if has_key(&f, filter, &key) && self.join_tests(node, t, &f, cx) {
                     self.emit_children(node, t, w, cx);
                 }
             }
@@ -91,9 +91,7 @@ impl Rete {
             let epoch = self.toks.pool[t].epoch;
             if epoch != self.epoch
                 && !(skip_doomed && epoch == DOOMED)
-                && want
-                    .as_ref()
-                    .is_none_or(|k| self.has_key(node, t, k, cx.wm))
+                && self.token_has_key(node, t, &want, cx.wm)
                 && self.join_tests(node, t, f, cx)
             {
                 self.emit_children(node, t, w, cx);
@@ -118,9 +116,7 @@ impl Rete {
                     let next = self.alpha.entries[e].next;
                     let w = self.alpha.entries[e].wme;
                     let f = fields(cx.wm.wme(WmeId(w)));
-                    if (filter == 0 || masked(f, filter) == key)
-                        && self.join_tests(parent, t, &f, cx)
-                    {
+                    if has_key(&f, filter, &key) && self.join_tests(parent, t, &f, cx) {
                         self.activate(child, t, w, cx);
                     }
                     e = next;

@@ -6,7 +6,7 @@
 //! same lookup and tests tell which tokens it was blocking.
 
 use super::Ctx;
-use super::alpha::{fields, masked};
+use super::alpha::{fields, has_key};
 use super::network::Rete;
 use super::store::NONE;
 use crate::wm::{Symbol, WmeId};
@@ -22,7 +22,7 @@ impl Rete {
             while e != NONE {
                 let w = self.alpha.entries[e].wme;
                 let f = fields(cx.wm.wme(WmeId(w)));
-                if (filter == 0 || masked(f, filter) == key) && self.join_tests(node, t, &f, cx) {
+                if has_key(&f, filter, &key) && self.join_tests(node, t, &f, cx) {
                     count += 1;
                 }
                 e = self.alpha.entries[e].next;
@@ -45,9 +45,7 @@ impl Rete {
         while t != NONE {
             let next = self.toks.pool[t].mem_next;
             if self.toks.pool[t].epoch != self.epoch
-                && want
-                    .as_ref()
-                    .is_none_or(|k| self.has_key(node, t, k, cx.wm))
+                && self.token_has_key(node, t, &want, cx.wm)
                 && self.join_tests(node, t, f, cx)
             {
                 self.toks.pool[t].count += 1;
@@ -70,9 +68,7 @@ impl Rete {
         while t != NONE {
             let next = self.toks.pool[t].mem_next;
             if self.toks.pool[t].epoch != self.epoch
-                && want
-                    .as_ref()
-                    .is_none_or(|k| self.has_key(node, t, k, cx.wm))
+                && self.token_has_key(node, t, &want, cx.wm)
                 && self.join_tests(node, t, f, cx)
             {
                 self.toks.pool[t].count -= 1;
