@@ -5,7 +5,8 @@
 //! the positive pattern with the smallest estimated number of matches per incoming token
 //! given the variables bound so far (a pattern whose fields are all known is a check;
 //! one reached by a bound value through a constant attribute is a hashed lookup; a
-//! pattern connected to nothing is a cross product and comes last), breaking ties in
+//! pattern connected to nothing is a cross product and comes last; an augmentation of the
+//! selected operator has one value, whatever `multi-attributes` says), breaking ties in
 //! favour of the object bound most recently (so an object's attributes are tested
 //! together) and then by rule order. A negation is placed as soon as every variable it
 //! shares with the enclosing conditions is bound.
@@ -22,11 +23,23 @@ pub(crate) struct Hints {
     pub id_vars: Vec<bool>,
     /// Declared number of values per attribute.
     pub multi: FxMap<Symbol, u32>,
+    /// Per variable: bound to a selected operator (`(<s> ^operator <o>)`, no `+`). A
+    /// state has one selected operator, and operators are described by single-valued
+    /// augmentations (`^name`, `^disk`, `^from`, `^to`), so following an attribute of
+    /// one fans out to one value whatever `multi-attributes` says of the attribute on
+    /// other objects (Towers of Hanoi declares `disk 7` for the state's disks).
+    pub op_vars: Vec<bool>,
+    /// The `operator` attribute, when the symbol table has it.
+    pub operator: Option<Symbol>,
 }
 
 impl Hints {
     /// The hints for `rule`.
-    pub(crate) fn for_rule(rule: &Rule, multi: &FxMap<Symbol, u32>) -> Hints {
+    pub(crate) fn for_rule(
+        rule: &Rule,
+        multi: &FxMap<Symbol, u32>,
+        operator: Option<Symbol>,
+    ) -> Hints {
         fn walk(cs: &[Cond], ids: &mut [bool]) {
             for c in cs {
                 match c {
@@ -41,11 +54,31 @@ impl Hints {
                 }
             }
         }
+        fn selected(cs: &[Cond], operator: Symbol, ops: &mut [bool]) {
+            for c in cs {
+                if let Cond::Pos(p) = c
+                    && !p.acceptable
+                    && p.attr == [Test::Eq(Operand::Const(operator))]
+                {
+                    for t in &p.value {
+                        if let Test::Eq(Operand::Var(v)) = t {
+                            ops[*v as usize] = true;
+                        }
+                    }
+                }
+            }
+        }
         let mut id_vars = vec![false; rule.nvars as usize];
         walk(&rule.conds, &mut id_vars);
+        let mut op_vars = vec![false; rule.nvars as usize];
+        if let Some(op) = operator {
+            selected(&rule.conds, op, &mut op_vars);
+        }
         Hints {
             id_vars,
             multi: multi.clone(),
+            op_vars,
+            operator,
         }
     }
 }
@@ -100,8 +133,20 @@ pub(crate) fn cost(p: &Pattern, bound: &[bool], hints: &Hints) -> f64 {
     if filter {
         return 0.8;
     }
+    // The selected operator of a state, or an augmentation of one: a single value.
+    let single = !p.acceptable
+        && id == Known::Bound
+        && attr == Known::Const
+        && (p
+            .id
+            .iter()
+            .any(|t| matches!(t, Test::Eq(Operand::Var(v)) if hints.op_vars[*v as usize]))
+            || hints
+                .operator
+                .is_some_and(|op| p.attr == [Test::Eq(Operand::Const(op))]));
     let mut c = match (known(id), known(attr), known(value)) {
         (true, true, true) => 0.9,
+        (true, true, false) if single => 1.0,
         (true, true, false) if declared.is_some() => declared.unwrap_or(1).max(1) as f64,
         // Acceptable preferences: a state has one per proposed operator, often many.
         (true, true, false) if p.acceptable => 10.0,
@@ -344,7 +389,7 @@ mod tests {
             nvars: 8,
             var_names: vec![],
         };
-        Hints::for_rule(&rule, &FxMap::default())
+        Hints::for_rule(&rule, &FxMap::default(), None)
     }
 
     #[test]
@@ -514,6 +559,51 @@ mod tests {
             (at(7), at(0).min(at(3)))
         };
         assert!(first_name < second_reached, "{order:?}");
+    }
+
+    /// Towers of Hanoi's `apply*move-disk*target-not-clear`: with `multi-attributes disk
+    /// 7` and `upper-disk 2` declared, the selected operator's `^disk`, `^from` and `^to`
+    /// (one value each) still come before the state's upper disks (two or three), which
+    /// would multiply every later join.
+    #[test]
+    fn selected_operator_augmentations_are_single_valued() {
+        let mut syms = Symbols::new();
+        let (operator, name, disk, from, upper) = (
+            syms.str("operator"),
+            syms.str("name"),
+            syms.str("disk"),
+            syms.str("from"),
+            syms.str("upper-disk"),
+        );
+        let c = |s| vec![Test::Eq(Operand::Const(s))];
+        let mut sid = v(0);
+        sid.push(Test::Goal);
+        // (state <s> ^operator <o> ^upper-disk <u>) (<o> ^name move ^disk <d> ^from <f>)
+        let conds = vec![
+            Cond::Pos(pat(sid.clone(), c(operator), v(1))),
+            Cond::Pos(pat(sid, c(upper), v(2))),
+            Cond::Pos(pat(v(1), c(name), c(name))),
+            Cond::Pos(pat(v(1), c(disk), v(3))),
+            Cond::Pos(pat(v(1), c(from), v(4))),
+        ];
+        let rule = Rule {
+            name: "t".into(),
+            conds: conds.clone(),
+            nvars: 8,
+            var_names: vec![],
+        };
+        let mut multi = FxMap::default();
+        multi.insert(disk, 7);
+        multi.insert(upper, 2);
+        let order = plan(
+            &conds,
+            &[false; 8],
+            &Hints::for_rule(&rule, &multi, Some(operator)),
+        );
+        assert_eq!(order.last(), Some(&1), "{order:?}");
+        // Without knowing the operator attribute, the declared fan-outs decide.
+        let order = plan(&conds, &[false; 8], &Hints::for_rule(&rule, &multi, None));
+        assert_ne!(order.last(), Some(&1), "{order:?}");
     }
 
     #[test]
