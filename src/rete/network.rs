@@ -89,6 +89,10 @@ pub struct Rete {
     pub(crate) match_ids: Vec<u64>,
     /// The next match name.
     pub(crate) next_match_id: u64,
+    /// The production tokens asserted in the current call, with their names: a match
+    /// retracted and built again within one call (a conjunctive negation blocked and
+    /// unblocked by one WME) cancels out, and its new token takes the old name.
+    pub(crate) call_asserts: Vec<(u64, u32)>,
     /// Start of the changes of the current call (normalised when it ends).
     pub(crate) mark: usize,
     pub(crate) epoch: u32,
@@ -131,6 +135,7 @@ impl Rete {
             changes: Vec::new(),
             match_ids: Vec::new(),
             next_match_id: 0,
+            call_asserts: Vec::new(),
             mark: 0,
             epoch: 1,
             counters: Counters::default(),

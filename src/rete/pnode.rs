@@ -38,6 +38,9 @@ impl Rete {
         };
         let rule = RuleId(rule);
         let id = MatchId(self.match_ids[t as usize]);
+        if assert {
+            self.call_asserts.push((id.0, t));
+        }
         self.changes.push(if assert {
             MatchChange::Assert { rule, token, id }
         } else {
@@ -73,18 +76,38 @@ impl Rete {
             } else {
                 seg.sort_unstable_by(|a, b| by_token(a, b).then(kind(a).cmp(&kind(b))));
                 // Cancel: the net effect per token is one assert, one retract or nothing.
+                // Of a token's changes, the match known before the call is the one
+                // retracted and not asserted in it, the match alive after it the one
+                // asserted and not retracted; when both exist the match did not change,
+                // and the live token keeps the name its consumers know.
                 let (mut write, mut i) = (mark, mark);
                 while i < len {
                     let mut j = i;
-                    let mut net = 0i32;
                     while j < len && by_token(&self.changes[i], &self.changes[j]) == Ordering::Equal
                     {
-                        net += if kind(&self.changes[j]) == 1 { 1 } else { -1 };
                         j += 1;
                     }
-                    if net != 0 {
-                        self.changes.swap(write, if net > 0 { j - 1 } else { i });
-                        write += 1;
+                    let group = &self.changes[i..j];
+                    let unmatched = |c: &MatchChange| {
+                        let k = kind(c);
+                        !group.iter().any(|d| kind(d) != k && id_of(d) == id_of(c))
+                    };
+                    let before = (i..j)
+                        .find(|&x| kind(&self.changes[x]) == 0 && unmatched(&self.changes[x]));
+                    let after = (i..j)
+                        .find(|&x| kind(&self.changes[x]) == 1 && unmatched(&self.changes[x]));
+                    match (before, after) {
+                        (Some(old), Some(new)) => {
+                            let (old, new) = (id_of(&self.changes[old]), id_of(&self.changes[new]));
+                            if let Some(&(_, t)) = self.call_asserts.iter().find(|a| a.0 == new.0) {
+                                self.match_ids[t as usize] = old.0;
+                            }
+                        }
+                        (Some(x), None) | (None, Some(x)) => {
+                            self.changes.swap(write, x);
+                            write += 1;
+                        }
+                        (None, None) => {}
                     }
                     i = j;
                 }
@@ -96,12 +119,19 @@ impl Rete {
             }
         }
         self.mark = self.changes.len();
+        self.call_asserts.clear();
     }
 }
 
 fn rule_of(c: &MatchChange) -> RuleId {
     match c {
         MatchChange::Assert { rule, .. } | MatchChange::Retract { rule, .. } => *rule,
+    }
+}
+
+fn id_of(c: &MatchChange) -> MatchId {
+    match c {
+        MatchChange::Assert { id, .. } | MatchChange::Retract { id, .. } => *id,
     }
 }
 
