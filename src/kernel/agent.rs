@@ -189,7 +189,7 @@ pub struct Agent {
     pub wm: WorkingMemory,
     pub(super) matcher: Box<dyn Matcher>,
     /// Loaded productions (excised ones are `None`).
-    pub(super) prods: Vec<Option<Production>>,
+    pub(super) prods: Vec<Option<Box<Production>>>,
     pub(super) by_rule: FxMap<RuleId, usize>,
     pub(super) by_name: FxMap<String, usize>,
     pub(super) insts: FxMap<u64, Inst>,
@@ -216,6 +216,11 @@ pub struct Agent {
     pub(super) id_level: Vec<u32>,
     pub(super) add_buffer: Vec<WmeId>,
     pub(super) remove_buffer: Vec<WmeId>,
+    /// The buffers' spare storage: `flush_wm` swaps a round's buffers out for these and
+    /// gives them back empty, so a run does not allocate two buffers per round.
+    spare_buffers: (Vec<WmeId>, Vec<WmeId>),
+    /// Scratch lists of `sync_acceptable_wmes` (values wanted; WMEs gone or made).
+    sync_scratch: (Vec<Symbol>, Vec<(Symbol, WmeId)>),
     /// Per WME (by arena index): in the add buffer (1), the remove buffer (2) or neither
     /// (0), so that buffering stays constant-time when a phase changes thousands of WMEs.
     pub(super) buffered: Vec<u8>,
@@ -306,6 +311,8 @@ impl Agent {
             id_level: Vec::new(),
             add_buffer: Vec::new(),
             remove_buffer: Vec::new(),
+            spare_buffers: Default::default(),
+            sync_scratch: Default::default(),
             buffered: Vec::new(),
             highest_changed: None,
             settings: Settings::default(),
@@ -391,12 +398,14 @@ impl Agent {
 
     /// The loaded productions.
     pub fn productions(&self) -> impl Iterator<Item = &Production> {
-        self.prods.iter().flatten()
+        self.prods.iter().flatten().map(|p| &**p)
     }
 
     /// A production by name.
     pub fn production(&self, name: &str) -> Option<&Production> {
-        self.by_name.get(name).and_then(|&i| self.prods[i].as_ref())
+        self.by_name
+            .get(name)
+            .and_then(|&i| self.prods[i].as_deref())
     }
 
     /// The current match set of a production: each instantiation's WMEs.
@@ -464,7 +473,7 @@ impl Agent {
         let idx = self.prods.len();
         let rule = prod.lhs.clone();
         self.by_name.insert(prod.name.clone(), idx);
-        self.prods.push(Some(prod));
+        self.prods.push(Some(Box::new(prod)));
         let ctx = Ctx::new(&self.wm, &self.syms);
         let id = self.matcher.add_rule(rule, &ctx);
         self.by_rule.insert(id, idx);
@@ -599,21 +608,24 @@ impl Agent {
             for &w in &self.remove_buffer {
                 self.matcher.will_remove(w);
             }
-            let adds = std::mem::take(&mut self.add_buffer);
-            for w in adds.into_iter().rev() {
+            let (mut adds, mut removes) = std::mem::take(&mut self.spare_buffers);
+            std::mem::swap(&mut adds, &mut self.add_buffer);
+            for &w in adds.iter().rev() {
                 self.set_buffered(w, 0);
                 self.check_negations(w);
                 let ctx = Ctx::new(&self.wm, &self.syms);
                 self.matcher.add_wme(w, &ctx);
                 self.take_matches();
             }
-            let removes = std::mem::take(&mut self.remove_buffer);
-            for w in removes.into_iter().rev() {
+            std::mem::swap(&mut removes, &mut self.remove_buffer);
+            for &w in removes.iter().rev() {
                 self.set_buffered(w, 0);
                 let Some(wme) = self.wm.get(w) else { continue };
                 let tt = wme.timetag;
                 // A justification whose ground goes retracts (at its goal's level).
-                if let Some(deps) = self.justified_by.remove(&tt) {
+                if !self.justified_by.is_empty()
+                    && let Some(deps) = self.justified_by.remove(&tt)
+                {
                     for k in deps {
                         if self.insts.contains_key(&k) {
                             let level = self.retraction_level(k);
@@ -638,6 +650,9 @@ impl Agent {
                 self.wm.remove(w);
                 self.stats.wme_removals += 1;
             }
+            adds.clear();
+            removes.clear();
+            self.spare_buffers = (adds, removes);
         }
         self.stats.max_wm_size = self.stats.max_wm_size.max(self.wm.len());
         if !self.release_queue.is_empty() {
@@ -1503,8 +1518,11 @@ impl Agent {
 
     pub(super) fn sync_acceptable_wmes(&mut self, s: usize) {
         // A state can have hundreds of proposed operators (Manners), and this runs each
-        // elaboration cycle its slot changes: membership by marks, not hashing.
-        let mut wanted: Vec<Symbol> = Vec::new();
+        // elaboration cycle its slot changes: membership by marks, not hashing; the lists
+        // are scratch storage kept between calls (most calls change one or two values).
+        let (mut wanted, mut gone) = std::mem::take(&mut self.sync_scratch);
+        wanted.clear();
+        gone.clear();
         let (mut wanted_set, mut have) = std::mem::take(&mut self.slot_marks);
         wanted_set.clear();
         have.clear();
@@ -1516,21 +1534,21 @@ impl Agent {
                 }
             }
         }
-        let existing = std::mem::take(&mut self.slots[s].acceptable_wmes);
-        let mut kept = Vec::with_capacity(existing.len());
-        let mut gone = Vec::new();
-        for (v, w) in existing {
-            if wanted_set.contains(v) {
-                kept.push((v, w));
+        let mut kept = std::mem::take(&mut self.slots[s].acceptable_wmes);
+        kept.retain(|&(v, w)| {
+            let keep = wanted_set.contains(v);
+            if keep {
                 have.insert(v);
             } else {
                 gone.push((v, w));
             }
-        }
-        let added: Vec<Symbol> = wanted.into_iter().filter(|v| !have.contains(*v)).collect();
+            keep
+        });
+        // What is wanted and not there yet, in preference order.
+        wanted.retain(|v| !have.contains(*v));
         self.slot_marks = (wanted_set, have);
         self.slots[s].acceptable_wmes = kept;
-        for (v, w) in gone {
+        for &(v, w) in &gone {
             // Losing the acceptable preference of the selected operator removes it at once.
             if self.slots[s].wmes.first().is_some_and(|(x, _)| *x == v) {
                 let id = self.slots[s].id;
@@ -1543,20 +1561,18 @@ impl Agent {
             }
             self.wm_remove(w);
         }
-        if added.is_empty() {
-            return;
+        if !wanted.is_empty() {
+            let (id, attr) = (self.slots[s].id, self.slots[s].attr);
+            gone.clear();
+            for &v in &wanted {
+                let w = self.wm_add(id, attr, v, true);
+                gone.push((v, w));
+            }
+            // New values go in front, the newest first, as Soar's slot lists are.
+            let list = &mut self.slots[s].acceptable_wmes;
+            list.splice(0..0, gone.drain(..).rev());
         }
-        let (id, attr) = (self.slots[s].id, self.slots[s].attr);
-        // New values go in front, the newest first, as Soar's slot lists are.
-        let mut made: Vec<(Symbol, WmeId)> =
-            Vec::with_capacity(added.len() + self.slots[s].acceptable_wmes.len());
-        for v in added {
-            let w = self.wm_add(id, attr, v, true);
-            made.push((v, w));
-        }
-        made.reverse();
-        made.append(&mut self.slots[s].acceptable_wmes);
-        self.slots[s].acceptable_wmes = made;
+        self.sync_scratch = (wanted, gone);
     }
 
     pub(super) fn remove_operator(&mut self, s: usize) {

@@ -277,7 +277,8 @@ impl Agent {
 
     /// Release the queued identifier entries (called when no WME change is buffered).
     pub(super) fn release_queued_ids(&mut self) {
-        for id in std::mem::take(&mut self.release_queue) {
+        let mut queue = std::mem::take(&mut self.release_queue);
+        for &id in &queue {
             let Symbol::Id(i) = id else { continue };
             let o = &mut self.own[i as usize];
             if o.links == 0 && o.held == 0 && !self.wmes_of.contains_key(&id) {
@@ -286,6 +287,9 @@ impl Agent {
                 o.collected = true;
             }
         }
+        // Nothing is queued while releasing: the storage goes back for the next round.
+        queue.clear();
+        self.release_queue = queue;
     }
 
     /// Records name identifiers: count them, so that a collected identifier's entry is
@@ -310,16 +314,19 @@ impl Agent {
         if self.unknown_level.is_empty() {
             return;
         }
-        // (1) No link left: certainly disconnected.
-        let unknown = std::mem::take(&mut self.unknown_level);
-        for s in unknown {
+        // (1) No link left: certainly disconnected (the rest keep their order).
+        let mut kept = 0;
+        for k in 0..self.unknown_level.len() {
+            let s = self.unknown_level[k];
             if self.own_of(s).links == 0 {
                 self.own_of(s).unknown = false;
                 self.disconnected.push(s);
             } else {
-                self.unknown_level.push(s);
+                self.unknown_level[kept] = s;
+                kept += 1;
             }
         }
+        self.unknown_level.truncate(kept);
         // (2) Collect them, and what they alone held.
         self.collecting = true;
         while let Some(s) = self.disconnected.pop() {
@@ -333,6 +340,8 @@ impl Agent {
         let mut roots = std::mem::take(&mut self.unknown_level);
         roots.retain(|r| matches!(r, Symbol::Id(i) if self.own[*i as usize].unknown));
         if roots.is_empty() {
+            // Its storage back, for the next phase's links.
+            self.unknown_level = roots;
             return;
         }
         for &r in &roots {
