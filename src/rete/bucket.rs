@@ -1,8 +1,9 @@
 //! Hash tables from (memory, key values) to memory buckets, one table per key arity.
 //!
 //! Most joins hash on one field (an identifier), some on two; a table per arity keeps
-//! an entry for a one-field key at 32 bytes instead of 64 and compares only the fields
-//! used. Equality is exact; the hash folds the fields into one word.
+//! an entry for a one-field key at 24 bytes instead of 40 and compares only the fields
+//! used. A key is stored as plain words (owner and field kinds, then payloads), so
+//! equality is exact and cheap and the hash folds the words into one.
 
 use super::alpha::Key;
 use super::store::FxMap;
@@ -10,75 +11,84 @@ use crate::wm::Symbol;
 use std::hash::{Hash, Hasher};
 use std::mem::size_of;
 
-/// A symbol as one word for hashing (distinct kinds get distinct offsets).
+/// A symbol as (kind, payload) words: keys compare and hash as plain integers, with one
+/// look at each symbol's kind when the key is made (not one per comparison and hash).
 #[inline]
-fn word(s: Symbol) -> u64 {
+fn enc(s: Symbol) -> (u64, u64) {
     match s {
-        Symbol::Id(i) => i as u64 ^ 0x9e37_79b9_7f4a_7c15,
-        Symbol::Str(i) => i as u64 ^ 0xc2b2_ae3d_27d4_eb4f,
-        Symbol::Int(i) => i as u64,
-        Symbol::Float(b) => b.0 ^ 0x1656_67b1_9e37_79f9,
+        Symbol::Id(i) => (0, i as u64),
+        Symbol::Str(i) => (1, i as u64),
+        Symbol::Int(i) => (2, i as u64),
+        Symbol::Float(b) => (3, b.0),
     }
 }
 
 #[inline]
-fn fold(owner: u32, syms: &[Symbol]) -> u64 {
+fn fold(words: &[u64]) -> u64 {
     const K: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut x = owner as u64;
-    for &s in syms {
-        x = (x ^ word(s)).wrapping_mul(K).rotate_left(29);
+    let mut x = 0u64;
+    for &w in words {
+        x = (x ^ w).wrapping_mul(K).rotate_left(29);
     }
     x
 }
 
-/// The name of a bucket or dispatch entry with up to three key fields.
+/// The name of a bucket or dispatch entry with three key fields: the owner and the
+/// fields' kinds in one word, then their payloads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct BucketKey {
-    /// The owner (node, alpha index, dispatch mask).
-    pub owner: u32,
-    /// The key values.
-    pub k: Key,
-}
+pub(crate) struct BucketKey([u64; 4]);
 
 impl BucketKey {
-    /// The key of `owner` for `k`.
+    /// The key of `owner` (node, alpha index, dispatch mask) for `k`.
     #[inline]
     pub(crate) fn new(owner: u32, k: Key) -> BucketKey {
-        BucketKey { owner, k }
+        let [(ka, a), (kb, b), (kc, c)] = k.map(enc);
+        BucketKey([(owner as u64) << 6 | ka << 4 | kb << 2 | kc, a, b, c])
     }
 }
 
 impl Hash for BucketKey {
     #[inline]
     fn hash<H: Hasher>(&self, h: &mut H) {
-        h.write_u64(fold(self.owner, &self.k));
+        h.write_u64(fold(&self.0));
     }
 }
 
+/// A one-field key: owner and kind, payload.
 #[derive(Clone, Copy, PartialEq, Eq)]
-struct Key1 {
-    owner: u32,
-    a: Symbol,
+struct Key1([u64; 2]);
+
+impl Key1 {
+    #[inline]
+    fn new(owner: u32, a: Symbol) -> Key1 {
+        let (ka, a) = enc(a);
+        Key1([(owner as u64) << 2 | ka, a])
+    }
 }
 
 impl Hash for Key1 {
     #[inline]
     fn hash<H: Hasher>(&self, h: &mut H) {
-        h.write_u64(fold(self.owner, &[self.a]));
+        h.write_u64(fold(&self.0));
     }
 }
 
+/// A two-field key: owner and kinds, payloads.
 #[derive(Clone, Copy, PartialEq, Eq)]
-struct Key2 {
-    owner: u32,
-    a: Symbol,
-    b: Symbol,
+struct Key2([u64; 3]);
+
+impl Key2 {
+    #[inline]
+    fn new(owner: u32, a: Symbol, b: Symbol) -> Key2 {
+        let ((ka, a), (kb, b)) = (enc(a), enc(b));
+        Key2([(owner as u64) << 4 | ka << 2 | kb, a, b])
+    }
 }
 
 impl Hash for Key2 {
     #[inline]
     fn hash<H: Hasher>(&self, h: &mut H) {
-        h.write_u64(fold(self.owner, &[self.a, self.b]));
+        h.write_u64(fold(&self.0));
     }
 }
 
@@ -105,20 +115,11 @@ impl BucketMap {
         match mask.count_ones() {
             1 => self
                 .one
-                .get(&Key1 {
-                    owner,
-                    a: k[mask.trailing_zeros() as usize],
-                })
+                .get(&Key1::new(owner, k[mask.trailing_zeros() as usize]))
                 .copied(),
             2 => {
                 let (i, j) = pair(mask);
-                self.two
-                    .get(&Key2 {
-                        owner,
-                        a: k[i],
-                        b: k[j],
-                    })
-                    .copied()
+                self.two.get(&Key2::new(owner, k[i], k[j])).copied()
             }
             _ => self.three.get(&BucketKey::new(owner, *k)).copied(),
         }
@@ -129,24 +130,12 @@ impl BucketMap {
     pub(crate) fn insert(&mut self, owner: u32, mask: u8, k: &Key, b: u32) {
         match mask.count_ones() {
             1 => {
-                self.one.insert(
-                    Key1 {
-                        owner,
-                        a: k[mask.trailing_zeros() as usize],
-                    },
-                    b,
-                );
+                self.one
+                    .insert(Key1::new(owner, k[mask.trailing_zeros() as usize]), b);
             }
             2 => {
                 let (i, j) = pair(mask);
-                self.two.insert(
-                    Key2 {
-                        owner,
-                        a: k[i],
-                        b: k[j],
-                    },
-                    b,
-                );
+                self.two.insert(Key2::new(owner, k[i], k[j]), b);
             }
             _ => {
                 self.three.insert(BucketKey::new(owner, *k), b);
@@ -166,18 +155,12 @@ impl BucketMap {
     pub(crate) fn remove(&mut self, owner: u32, mask: u8, k: &Key) {
         match mask.count_ones() {
             1 => {
-                self.one.remove(&Key1 {
-                    owner,
-                    a: k[mask.trailing_zeros() as usize],
-                });
+                self.one
+                    .remove(&Key1::new(owner, k[mask.trailing_zeros() as usize]));
             }
             2 => {
                 let (i, j) = pair(mask);
-                self.two.remove(&Key2 {
-                    owner,
-                    a: k[i],
-                    b: k[j],
-                });
+                self.two.remove(&Key2::new(owner, k[i], k[j]));
             }
             _ => {
                 self.three.remove(&BucketKey::new(owner, *k));
