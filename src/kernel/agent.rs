@@ -141,6 +141,46 @@ pub(super) struct Inst {
 /// The evaluated fields of a preference an action makes: id, attribute, value, referent.
 type MadePref = (Symbol, Symbol, Symbol, Option<Symbol>);
 
+/// The production of each matcher rule. The matcher numbers rules densely from 0, so a
+/// vector (probed per match change and per firing) stands in for a hash map.
+#[derive(Debug, Default)]
+pub(super) struct ByRule(Vec<u32>);
+
+impl ByRule {
+    /// The production of `rule`, if it has one.
+    #[inline]
+    pub(super) fn get(&self, rule: RuleId) -> Option<usize> {
+        match self.0.get(rule.0 as usize) {
+            Some(&p) if p != u32::MAX => Some(p as usize),
+            _ => None,
+        }
+    }
+
+    /// Record `prod` as `rule`'s production.
+    pub(super) fn insert(&mut self, rule: RuleId, prod: usize) {
+        let i = rule.0 as usize;
+        if self.0.len() <= i {
+            self.0.resize(i + 1, u32::MAX);
+        }
+        self.0[i] = prod as u32;
+    }
+
+    /// Forget `rule`.
+    pub(super) fn remove(&mut self, rule: RuleId) {
+        if let Some(p) = self.0.get_mut(rule.0 as usize) {
+            *p = u32::MAX;
+        }
+    }
+
+    /// The rule whose production is `prod`.
+    pub(super) fn rule_of(&self, prod: usize) -> Option<RuleId> {
+        self.0
+            .iter()
+            .position(|&p| p as usize == prod && p != u32::MAX)
+            .map(|r| RuleId(r as u32))
+    }
+}
+
 #[derive(Clone, Debug)]
 pub(super) struct Goal {
     pub(super) id: Symbol,
@@ -190,7 +230,7 @@ pub struct Agent {
     pub(super) matcher: Box<dyn Matcher>,
     /// Loaded productions (excised ones are `None`).
     pub(super) prods: Vec<Option<Box<Production>>>,
-    pub(super) by_rule: FxMap<RuleId, usize>,
+    pub(super) by_rule: ByRule,
     pub(super) by_name: FxMap<String, usize>,
     pub(super) insts: FxMap<u64, Inst>,
     pub(super) inst_by_match: FxMap<MatchId, u64>,
@@ -292,7 +332,7 @@ impl Agent {
             wm: WorkingMemory::new(),
             matcher,
             prods: Vec::new(),
-            by_rule: FxMap::default(),
+            by_rule: ByRule::default(),
             by_name: FxMap::default(),
             insts: FxMap::default(),
             inst_by_match: FxMap::default(),
@@ -425,12 +465,7 @@ impl Agent {
     }
 
     pub(super) fn rule_of(&self, prod: usize) -> RuleId {
-        *self
-            .by_rule
-            .iter()
-            .find(|(_, p)| **p == prod)
-            .map(|(r, _)| r)
-            .expect("rule of production")
+        self.by_rule.rule_of(prod).expect("rule of production")
     }
 
     pub(super) fn new_id(&mut self, letter: char, level: u32) -> Symbol {
@@ -501,7 +536,7 @@ impl Agent {
             self.retract_instantiation(k);
         }
         self.retractions.retain(|(k, _)| self.insts.contains_key(k));
-        self.by_rule.remove(&rule);
+        self.by_rule.remove(rule);
         self.prods[idx] = None;
         self.flush_wm();
         true
@@ -844,7 +879,7 @@ impl Agent {
         for c in changes.drain(..) {
             match c {
                 MatchChange::Assert { rule, token, id } => {
-                    let Some(&prod) = self.by_rule.get(&rule) else {
+                    let Some(prod) = self.by_rule.get(rule) else {
                         continue;
                     };
                     let level = self.match_level(&token.wmes);
@@ -882,7 +917,7 @@ impl Agent {
 
     /// The position of a rule's production in load order.
     fn load_order(&self, rule: RuleId) -> u32 {
-        self.by_rule.get(&rule).map(|p| *p as u32).unwrap_or(0)
+        self.by_rule.get(rule).map_or(0, |p| p as u32)
     }
 
     /// The goal an instantiation matches at: the deepest state among its WMEs' identifiers.
@@ -958,6 +993,24 @@ impl Agent {
 
     // ----- firing -----
 
+    /// [`Agent::eval`], with the common cases (a constant, a bound variable) inline at
+    /// the call site: most action fields are one or the other.
+    #[inline]
+    fn eval_field(
+        &mut self,
+        v: &RhsValue,
+        b: &mut [Option<Symbol>],
+        letters: &[char],
+        level: u32,
+        out: &mut String,
+    ) -> Result<Option<Symbol>, String> {
+        match v {
+            RhsValue::Const(c) => Ok(Some(*c)),
+            RhsValue::Var(x) if b[*x as usize].is_some() => Ok(b[*x as usize]),
+            _ => self.eval(v, b, letters, level, out),
+        }
+    }
+
     pub(super) fn eval(
         &mut self,
         v: &RhsValue,
@@ -999,7 +1052,7 @@ impl Agent {
     }
 
     pub(super) fn fire(&mut self, p: Pending) -> u64 {
-        let prod_idx = self.by_rule[&p.rule];
+        let prod_idx = self.by_rule.get(p.rule).expect("rule of a waiting match");
         let prod = self.prods[prod_idx].take().expect("live production");
         let mut b = prod.bind(&p.token, &self.wm);
         let key = self.next_inst;
@@ -1020,7 +1073,8 @@ impl Agent {
                     referent,
                 } => {
                     let r = (|| -> Result<Option<MadePref>, String> {
-                        let Some(idv) = self.eval(id, &mut b, &prod.letters, p.level, &mut out)?
+                        let Some(idv) =
+                            self.eval_field(id, &mut b, &prod.letters, p.level, &mut out)?
                         else {
                             return Ok(None);
                         };
@@ -1031,16 +1085,18 @@ impl Agent {
                             ));
                         }
                         let lvl = self.level_of(idv);
-                        let Some(at) = self.eval(attr, &mut b, &prod.letters, lvl, &mut out)?
+                        let Some(at) =
+                            self.eval_field(attr, &mut b, &prod.letters, lvl, &mut out)?
                         else {
                             return Ok(None);
                         };
-                        let Some(val) = self.eval(value, &mut b, &prod.letters, lvl, &mut out)?
+                        let Some(val) =
+                            self.eval_field(value, &mut b, &prod.letters, lvl, &mut out)?
                         else {
                             return Ok(None);
                         };
                         let rf = match referent {
-                            Some(r) => self.eval(r, &mut b, &prod.letters, lvl, &mut out)?,
+                            Some(r) => self.eval_field(r, &mut b, &prod.letters, lvl, &mut out)?,
                             None => None,
                         };
                         Ok(Some((idv, at, val, rf)))
@@ -1523,19 +1579,23 @@ impl Agent {
         let (mut wanted, mut gone) = std::mem::take(&mut self.sync_scratch);
         wanted.clear();
         gone.clear();
-        let (mut wanted_set, mut have) = std::mem::take(&mut self.slot_marks);
+        // Field by field, so that the marks are used in place (they are too big to move
+        // in and out twice per call).
+        let (wanted_set, have) = &mut self.slot_marks;
         wanted_set.clear();
         have.clear();
         for t in [PrefType::Require, PrefType::Acceptable] {
             for p in self.slots[s].of(t) {
-                let v = self.pref(*p).value;
+                let v = self.prefs[p.0 as usize]
+                    .as_ref()
+                    .expect("live preference")
+                    .value;
                 if wanted_set.insert(v) {
                     wanted.push(v);
                 }
             }
         }
-        let mut kept = std::mem::take(&mut self.slots[s].acceptable_wmes);
-        kept.retain(|&(v, w)| {
+        self.slots[s].acceptable_wmes.retain(|&(v, w)| {
             let keep = wanted_set.contains(v);
             if keep {
                 have.insert(v);
@@ -1546,8 +1606,6 @@ impl Agent {
         });
         // What is wanted and not there yet, in preference order.
         wanted.retain(|v| !have.contains(*v));
-        self.slot_marks = (wanted_set, have);
-        self.slots[s].acceptable_wmes = kept;
         for &(v, w) in &gone {
             // Losing the acceptable preference of the selected operator removes it at once.
             if self.slots[s].wmes.first().is_some_and(|(x, _)| *x == v) {

@@ -525,7 +525,11 @@ impl Agent {
     /// The new waterfall: below the highest active goal, an instantiation fires only if
     /// it changes nothing at or above the change level.
     fn may_fire_below(&self, p: &Pending, change_level: u32) -> bool {
-        let Some(prod) = self.prods[self.by_rule[&p.rule]].as_ref() else {
+        let Some(prod) = self
+            .by_rule
+            .get(p.rule)
+            .and_then(|i| self.prods[i].as_deref())
+        else {
             return false;
         };
         let b = prod.bind(&p.token, &self.wm);
