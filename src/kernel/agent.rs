@@ -261,6 +261,8 @@ pub struct Agent {
     spare_buffers: (Vec<WmeId>, Vec<WmeId>),
     /// Scratch lists of `sync_acceptable_wmes` (values wanted; WMEs gone or made).
     sync_scratch: (Vec<Symbol>, Vec<(Symbol, WmeId)>),
+    /// The bindings of the instantiation being fired (kept for the next firing).
+    bind_scratch: Vec<Option<Symbol>>,
     /// Per WME (by arena index): in the add buffer (1), the remove buffer (2) or neither
     /// (0), so that buffering stays constant-time when a phase changes thousands of WMEs.
     pub(super) buffered: Vec<u8>,
@@ -353,6 +355,7 @@ impl Agent {
             remove_buffer: Vec::new(),
             spare_buffers: Default::default(),
             sync_scratch: Default::default(),
+            bind_scratch: Vec::new(),
             buffered: Vec::new(),
             highest_changed: None,
             settings: Settings::default(),
@@ -944,9 +947,8 @@ impl Agent {
             return false;
         }
         let _ = rule;
-        let b = p.bind(&token.wmes, &self.wm);
         let bound = |v: &RhsValue| match v {
-            RhsValue::Var(x) => b.get(*x as usize).copied().flatten(),
+            RhsValue::Var(x) => p.binding(*x, &token.wmes, &self.wm),
             RhsValue::Const(c) => Some(*c),
             RhsValue::Call(..) => None,
         };
@@ -1054,7 +1056,8 @@ impl Agent {
     pub(super) fn fire(&mut self, p: Pending) -> u64 {
         let prod_idx = self.by_rule.get(p.rule).expect("rule of a waiting match");
         let prod = self.prods[prod_idx].take().expect("live production");
-        let mut b = prod.bind(&p.token, &self.wm);
+        let mut b = std::mem::take(&mut self.bind_scratch);
+        prod.bind_into(&p.token, &self.wm, &mut b);
         let key = self.next_inst;
         self.next_inst += 1;
         if p.level > 1 {
@@ -1156,6 +1159,7 @@ impl Agent {
         if !out.is_empty() {
             self.tracer.emit(&Event::Output { text: out });
         }
+        self.bind_scratch = b;
         let mut prod = prod;
         prod.firings += 1;
         self.prods[prod_idx] = Some(prod);

@@ -23,12 +23,18 @@ pub(super) struct Pending {
     pub(super) o: bool,
 }
 
+/// Up to this many positions, a waiting match is found by scanning the queue.
+const SCAN_UP_TO: usize = 16;
+
 /// Waiting matches, oldest first, with holes.
 #[derive(Default)]
 pub(super) struct PendingQueue {
     items: Vec<Option<Pending>>,
-    /// Where each waiting match is.
+    /// Where each waiting match is, while the queue is long enough to need it (a short
+    /// queue, the usual one, is scanned instead of hashed into).
     at: FxMap<MatchId, u32>,
+    /// Whether `at` is kept (the queue has outgrown [`SCAN_UP_TO`] since it last ran dry).
+    indexed: bool,
     /// Waiting matches per goal level: `[i-supported, o-supported]`.
     per_level: Vec<[u32; 2]>,
     live: usize,
@@ -38,7 +44,18 @@ impl PendingQueue {
     /// Queue a match.
     pub(super) fn push(&mut self, p: Pending) {
         self.compact_if_sparse();
-        self.at.insert(p.id, self.items.len() as u32);
+        if self.indexed {
+            self.at.insert(p.id, self.items.len() as u32);
+        } else if self.items.len() >= SCAN_UP_TO {
+            self.indexed = true;
+            self.at.clear();
+            for (i, q) in self.items.iter().enumerate() {
+                if let Some(q) = q {
+                    self.at.insert(q.id, i as u32);
+                }
+            }
+            self.at.insert(p.id, self.items.len() as u32);
+        }
         self.count(p.level, p.o, true);
         self.items.push(Some(p));
         self.live += 1;
@@ -46,18 +63,28 @@ impl PendingQueue {
 
     /// The position of the waiting match named `id`.
     pub(super) fn find(&self, id: MatchId) -> Option<usize> {
-        self.at.get(&id).map(|&i| i as usize)
+        if self.indexed {
+            self.at.get(&id).map(|&i| i as usize)
+        } else {
+            self.items
+                .iter()
+                .rposition(|q| q.as_ref().is_some_and(|q| q.id == id))
+        }
     }
 
     /// Take the match at position `i` out of the queue (positions of the others stay).
     pub(super) fn take(&mut self, i: usize) -> Pending {
         let p = self.items[i].take().expect("a waiting match");
-        self.at.remove(&p.id);
+        if self.indexed {
+            self.at.remove(&p.id);
+        }
         self.count(p.level, p.o, false);
         self.live -= 1;
         if self.live == 0 && i + 1 == self.items.len() {
             // The usual case: the queue ran dry from its newest end. Start afresh.
             self.items.clear();
+            self.at.clear();
+            self.indexed = false;
         }
         p
     }
@@ -101,7 +128,9 @@ impl PendingQueue {
         }
         let items = std::mem::take(&mut self.items);
         for p in items.into_iter().flatten() {
-            self.at.insert(p.id, self.items.len() as u32);
+            if self.indexed {
+                self.at.insert(p.id, self.items.len() as u32);
+            }
             self.items.push(Some(p));
         }
     }

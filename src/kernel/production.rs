@@ -159,12 +159,38 @@ impl Production {
         wmes: &[crate::wm::WmeId],
         wm: &crate::wm::WorkingMemory,
     ) -> Vec<Option<Symbol>> {
-        let mut b = vec![None; self.nvars.max(self.lhs.nvars as usize)];
+        let mut b = Vec::new();
+        self.bind_into(wmes, wm, &mut b);
+        b
+    }
+
+    /// [`Production::bind`] into `b` (its old contents replaced), so that a caller firing
+    /// many instantiations reuses one vector.
+    pub fn bind_into(
+        &self,
+        wmes: &[crate::wm::WmeId],
+        wm: &crate::wm::WorkingMemory,
+        b: &mut Vec<Option<Symbol>>,
+    ) {
+        b.clear();
+        b.resize(self.nvars.max(self.lhs.nvars as usize), None);
         for &(p, f, v) in self.binders.iter() {
             let w = wm.wme(wmes[p as usize]);
             b[v as usize] = Some([w.id, w.attr, w.value][f as usize]);
         }
-        b
+    }
+
+    /// The value the match `wmes` binds variable `x` to (`None` if the left-hand side
+    /// does not bind it): one variable without building all the bindings.
+    pub fn binding(
+        &self,
+        x: Var,
+        wmes: &[crate::wm::WmeId],
+        wm: &crate::wm::WorkingMemory,
+    ) -> Option<Symbol> {
+        let &(p, f, _) = self.binders.iter().find(|b| b.2 == x)?;
+        let w = wm.wme(wmes[p as usize]);
+        Some([w.id, w.attr, w.value][f as usize])
     }
 }
 
