@@ -156,3 +156,59 @@ fn pre_commands_apply_or_name_the_bad_one() {
         .expect_err("an unknown command is refused");
     assert!(e.contains("no-such-command 1"), "{e}");
 }
+
+/// A state with more attributes than the kernel finds by scanning (it indexes the slots
+/// of such identifiers), grown, changed, shrunk below the threshold and grown again: every
+/// attribute ends with the value the rules give it, and its elaboration follows.
+#[test]
+fn a_state_with_many_attributes_keeps_each_slot_straight() {
+    let n = 30;
+    let shrunk = 28;
+    let mut rules = String::from(
+        "sp {propose*init (state <s> ^superstate nil -^phase) --> (<s> ^operator <o> + =) (<o> ^name init)}\n\
+         sp {apply*init (state <s> ^operator.name init) --> (<s> ^phase grow)}\n",
+    );
+    let stage = |rules: &mut String, name: &str, next: &str, body: &str| {
+        rules.push_str(&format!(
+            "sp {{propose*{name} (state <s> ^phase {name}) --> (<s> ^operator <o> + =) (<o> ^name {name})}}\n\
+             sp {{apply*{name}*done (state <s> ^operator.name {name}) --> (<s> ^phase {name} - ^phase {next}{body})}}\n"
+        ));
+    };
+    let all = |k: usize, v: &str| (1..=k).map(|i| format!(" ^at-{i} {v}")).collect::<String>();
+    stage(&mut rules, "grow", "bump", &all(n, "1"));
+    stage(&mut rules, "bump", "shrink", "");
+    stage(&mut rules, "shrink", "regrow", "");
+    stage(&mut rules, "regrow", "done", &all(shrunk, "7"));
+    rules.push_str("sp {finish (state <s> ^phase done) --> (halt)}\n");
+    for i in 1..=n {
+        rules.push_str(&format!(
+            "sp {{apply*bump*{i} (state <s> ^operator.name bump ^at-{i} <v>) --> (<s> ^at-{i} <v> - ^at-{i} (+ <v> 1))}}\n\
+             sp {{elab*{i} (state <s> ^at-{i} <v>) --> (<s> ^el-{i} <v>)}}\n"
+        ));
+        if i <= shrunk {
+            rules.push_str(&format!(
+                "sp {{apply*shrink*{i} (state <s> ^operator.name shrink ^at-{i} <v>) --> (<s> ^at-{i} <v> -)}}\n"
+            ));
+        }
+    }
+    let mut a = Agent::new(1);
+    let diags = a.load_text(&rules);
+    assert!(diags.iter().all(|d| !d.is_error()), "{diags:?}");
+    assert_eq!(a.run(Some(20)), StopReason::Halted);
+    let s1 = a.goal_stack()[0];
+    let mut got: Vec<String> = a
+        .children(s1)
+        .into_iter()
+        .map(|(at, v, _)| format!("{} {}", a.syms.display(at), a.syms.display(v)))
+        .filter(|t| t.starts_with("at-") || t.starts_with("el-"))
+        .collect();
+    got.sort();
+    let mut want: Vec<String> = (1..=n)
+        .flat_map(|i| {
+            let v = if i <= shrunk { 7 } else { 2 };
+            [format!("at-{i} {v}"), format!("el-{i} {v}")]
+        })
+        .collect();
+    want.sort();
+    assert_eq!(got, want);
+}

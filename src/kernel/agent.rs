@@ -247,6 +247,7 @@ pub struct Agent {
     pub(super) prefs: Vec<Option<Pref>>,
     pub(super) free_prefs: Vec<u32>,
     pub(super) slots: Vec<Slot>,
+    /// `(id, attr)` → slot, for the identifiers with more than `FEW_SLOTS` slots only.
     pub(super) slot_index: FxMap<(Symbol, Symbol), usize>,
     pub(super) changed_slots: Vec<usize>,
     /// Slots emptied and unlinked from `slot_index`, for reuse: a slot exists only while it
@@ -1309,8 +1310,20 @@ impl Agent {
                 self.slots.len() - 1
             }
         };
-        self.slot_index.insert((id, attr), s);
         self.slots_of.push(id, (attr, s));
+        // Only identifiers with many slots are indexed (see `find_slot`); the one that
+        // just outgrew the scan gets all its slots indexed.
+        match self.slots_of.get(&id).map_or(0, |l| l.len()) {
+            n if n == FEW_SLOTS + 1 => {
+                for &(a, x) in self.slots_of.get(&id).into_iter().flatten() {
+                    self.slot_index.insert((id, a), x);
+                }
+            }
+            n if n > FEW_SLOTS + 1 => {
+                self.slot_index.insert((id, attr), s);
+            }
+            _ => {}
+        }
         s
     }
 
@@ -1324,17 +1337,28 @@ impl Agent {
         if slot.context && self.goals.iter().any(|g| g.slot == s) {
             return;
         }
-        let key = (slot.id, slot.attr);
-        if self.slot_index.get(&key) == Some(&s) {
-            self.slot_index.remove(&key);
-            if let Some(ss) = self.slots_of.get_mut(&key.0) {
-                ss.retain(|(_, x)| *x != s);
-                if ss.is_empty() {
-                    self.slots_of.remove(&key.0);
+        let (id, attr) = (slot.id, slot.attr);
+        let Some(ss) = self.slots_of.get_mut(&id) else {
+            return;
+        };
+        let Some(k) = ss.iter().position(|(_, x)| *x == s) else {
+            return;
+        };
+        let was = ss.len();
+        ss.remove(k);
+        if was > FEW_SLOTS {
+            self.slot_index.remove(&(id, attr));
+            if was == FEW_SLOTS + 1 {
+                // Back to a scan: the identifier leaves the index.
+                for &(a, _) in ss.iter() {
+                    self.slot_index.remove(&(id, a));
                 }
             }
-            self.free_slots.push(s);
         }
+        if ss.is_empty() {
+            self.slots_of.remove(&id);
+        }
+        self.free_slots.push(s);
     }
 
     pub(super) fn mark_changed(&mut self, s: usize) {
