@@ -869,7 +869,15 @@ impl Agent {
 
     // ----- match set changes -----
 
+    #[inline]
     pub(super) fn take_matches(&mut self) {
+        if self.matcher.has_changes() {
+            self.queue_matches();
+        }
+    }
+
+    /// Take the matcher's changes: queue the new matches, retract what lost its match.
+    fn queue_matches(&mut self) {
         let mut changes = std::mem::take(&mut self.changes);
         self.matcher.take_changes(&mut changes);
         // Soar's RETE activates the productions added last first when one WME change

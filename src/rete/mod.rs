@@ -130,6 +130,11 @@ pub trait Matcher {
     fn will_remove(&mut self, _w: WmeId) {}
     /// Move the pending changes to `out`.
     fn take_changes(&mut self, out: &mut Vec<MatchChange>);
+    /// Whether changes wait to be taken (most WME changes complete or break no match; a
+    /// consumer asks this before taking and sorting an empty list). The default says yes.
+    fn has_changes(&self) -> bool {
+        true
+    }
     /// The current match set of a rule (for inspection and tests), in no particular order.
     fn match_set(&self, rule: RuleId) -> Vec<Token>;
     /// A hint from `multi-attributes attr n`: objects have about `n` values of `attr`

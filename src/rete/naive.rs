@@ -115,6 +115,10 @@ impl Matcher for NaiveMatcher {
         out.append(&mut self.changes);
     }
 
+    fn has_changes(&self) -> bool {
+        !self.changes.is_empty()
+    }
+
     fn match_set(&self, rule: RuleId) -> Vec<Token> {
         self.sets
             .get(rule.0 as usize)

@@ -347,6 +347,10 @@ impl Matcher for Rete {
         self.mark = 0;
     }
 
+    fn has_changes(&self) -> bool {
+        !self.changes.is_empty()
+    }
+
     fn set_multi_attribute(&mut self, attr: crate::wm::Symbol, n: u32) {
         Rete::set_multi_attribute(self, attr, n);
     }
