@@ -176,7 +176,7 @@ impl Production {
         b.resize(self.nvars.max(self.lhs.nvars as usize), None);
         for &(p, f, v) in self.binders.iter() {
             let w = wm.wme(wmes[p as usize]);
-            b[v as usize] = Some([w.id, w.attr, w.value][f as usize]);
+            b[v as usize] = Some(w.field(f));
         }
     }
 
@@ -190,7 +190,7 @@ impl Production {
     ) -> Option<Symbol> {
         let &(p, f, _) = self.binders.iter().find(|b| b.2 == x)?;
         let w = wm.wme(wmes[p as usize]);
-        Some([w.id, w.attr, w.value][f as usize])
+        Some(w.field(f))
     }
 }
 

@@ -8,7 +8,7 @@
 //! linked into its alpha memory's successor list only while its left memory is non-empty
 //! (right unlinking), so a WME never visits a node that has nothing to join with.
 
-use super::alpha::{Key, PAD, fields, masked};
+use super::alpha::{Key, PAD, masked};
 use super::cond::Rel;
 use super::naive::rel_holds;
 use super::network::Rete;
@@ -181,7 +181,7 @@ impl Rete {
     pub(crate) fn loc_value(&self, t: u32, depth: u16, loc: Loc, wm: &WorkingMemory) -> Symbol {
         let holder = self.toks.up(t, depth - loc.depth - 1);
         let w = wm.wme(WmeId(self.toks.pool[holder].wme));
-        fields(w)[loc.field as usize]
+        w.field(loc.field)
     }
 
     /// The join key of token `t` at `node` (for its memory bucket).

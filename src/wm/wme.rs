@@ -22,6 +22,18 @@ pub struct Wme {
     pub timetag: u64,
 }
 
+impl Wme {
+    /// Field `f`: 0 the identifier, 1 the attribute, otherwise the value.
+    #[inline]
+    pub fn field(&self, f: u8) -> Symbol {
+        match f {
+            0 => self.id,
+            1 => self.attr,
+            _ => self.value,
+        }
+    }
+}
+
 /// Working memory: an arena of WMEs with a free list.
 #[derive(Clone, Debug, Default)]
 pub struct WorkingMemory {
