@@ -126,9 +126,6 @@ pub enum StopReason {
 pub(super) struct Inst {
     pub(super) prod: usize,
     pub(super) token: Box<[WmeId]>,
-    /// The matcher's name for its match (never reused, unlike WME slots, so it names the
-    /// instantiation for as long as it lives); `None` for a justification.
-    pub(super) id: Option<MatchId>,
     pub(super) level: u32,
     pub(super) prefs: Vec<PrefId>,
     pub(super) o: bool,
@@ -232,8 +229,8 @@ pub struct Agent {
     pub(super) prods: Vec<Option<Box<Production>>>,
     pub(super) by_rule: ByRule,
     pub(super) by_name: FxMap<String, usize>,
+    /// Instantiations by key (see [`Agent::match_key`]; justifications take odd keys).
     pub(super) insts: FxMap<u64, Inst>,
-    pub(super) inst_by_match: FxMap<MatchId, u64>,
     pub(super) next_inst: u64,
     pub(super) pending: PendingQueue,
     pub(super) retractions: Vec<(u64, u32)>,
@@ -338,7 +335,6 @@ impl Agent {
             by_rule: ByRule::default(),
             by_name: FxMap::default(),
             insts: FxMap::default(),
-            inst_by_match: FxMap::default(),
             next_inst: 1,
             pending: PendingQueue::default(),
             retractions: Vec::new(),
@@ -907,7 +903,9 @@ impl Agent {
                 MatchChange::Retract { id, .. } => {
                     if let Some(pos) = self.pending.find(id) {
                         self.pending.take(pos);
-                    } else if let Some(&k) = self.inst_by_match.get(&id) {
+                    } else if let k = Self::match_key(id)
+                        && self.insts.contains_key(&k)
+                    {
                         let level = self.retraction_level(k);
                         self.retractions.push((k, level));
                     }
@@ -1062,13 +1060,20 @@ impl Agent {
         })
     }
 
+    /// The key of the instantiation a match becomes: its `MatchId`, doubled (the matcher
+    /// never reuses one); justifications take the odd keys (`next_inst`), so the two never
+    /// meet and a retraction finds its instantiation without a second map.
+    #[inline]
+    pub(super) fn match_key(id: MatchId) -> u64 {
+        id.0 << 1
+    }
+
     pub(super) fn fire(&mut self, p: Pending) -> u64 {
         let prod_idx = self.by_rule.get(p.rule).expect("rule of a waiting match");
         let prod = self.prods[prod_idx].take().expect("live production");
         let mut b = std::mem::take(&mut self.bind_scratch);
         prod.bind_into(&p.token, &self.wm, &mut b);
-        let key = self.next_inst;
-        self.next_inst += 1;
+        let key = Self::match_key(p.id);
         if p.level > 1 {
             let negs = Self::instantiated_negations(&prod.lhs.conds, &b);
             self.make_record(key, &p.token, p.level, negs);
@@ -1172,7 +1177,6 @@ impl Agent {
         let mut prod = prod;
         prod.firings += 1;
         self.prods[prod_idx] = Some(prod);
-        self.inst_by_match.insert(p.id, key);
         let level = p.level;
         let goal = self
             .goals
@@ -1186,7 +1190,6 @@ impl Agent {
             Inst {
                 prod: prod_idx,
                 token: p.token,
-                id: Some(p.id),
                 level,
                 prefs: made,
                 o: p.o,
@@ -1252,9 +1255,6 @@ impl Agent {
         let Some(inst) = self.insts.remove(&key) else {
             return;
         };
-        if let Some(id) = inst.id {
-            self.inst_by_match.remove(&id);
-        }
         // Soar traces a retraction only when it takes an i-supported preference away.
         let retracts_some = inst.prefs.iter().any(|pid| {
             self.prefs[pid.0 as usize]

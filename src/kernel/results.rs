@@ -501,7 +501,7 @@ impl Agent {
         if !matches && !o {
             return None;
         }
-        let jkey = self.next_inst;
+        let jkey = self.next_inst << 1 | 1;
         self.next_inst += 1;
         // The justification's record: its grounds, keeping their traces alive.
         for t in grounds.iter().filter_map(|c| c.trace) {
@@ -549,7 +549,6 @@ impl Agent {
             Inst {
                 prod: JUSTIFICATION,
                 token,
-                id: None,
                 level: jlevel,
                 prefs: clones,
                 o,
