@@ -231,7 +231,8 @@ pub struct Agent {
     pub(super) by_name: FxMap<String, usize>,
     /// Instantiations by key (see [`Agent::match_key`]; justifications take odd keys).
     pub(super) insts: FxMap<u64, Inst>,
-    pub(super) next_inst: u64,
+    /// Numbers justifications (their keys are odd: `2n + 1`; see `match_key`).
+    pub(super) next_justification: u64,
     pub(super) pending: PendingQueue,
     pub(super) retractions: Vec<(u64, u32)>,
     /// Storage reused by each pass over `retractions`.
@@ -335,7 +336,7 @@ impl Agent {
             by_rule: ByRule::default(),
             by_name: FxMap::default(),
             insts: FxMap::default(),
-            next_inst: 1,
+            next_justification: 1,
             pending: PendingQueue::default(),
             retractions: Vec::new(),
             retraction_scratch: Vec::new(),
@@ -903,11 +904,12 @@ impl Agent {
                 MatchChange::Retract { id, .. } => {
                     if let Some(pos) = self.pending.find(id) {
                         self.pending.take(pos);
-                    } else if let k = Self::match_key(id)
-                        && self.insts.contains_key(&k)
-                    {
-                        let level = self.retraction_level(k);
-                        self.retractions.push((k, level));
+                    } else {
+                        let k = Self::match_key(id);
+                        if self.insts.contains_key(&k) {
+                            let level = self.retraction_level(k);
+                            self.retractions.push((k, level));
+                        }
                     }
                 }
             }
@@ -1002,24 +1004,9 @@ impl Agent {
 
     // ----- firing -----
 
-    /// [`Agent::eval`], with the common cases (a constant, a bound variable) inline at
-    /// the call site: most action fields are one or the other.
+    /// The value of an action field. Inline: most fields are a constant or a bound
+    /// variable; a function call is evaluated out of line (`eval_call`).
     #[inline]
-    fn eval_field(
-        &mut self,
-        v: &RhsValue,
-        b: &mut [Option<Symbol>],
-        letters: &[char],
-        level: u32,
-        out: &mut String,
-    ) -> Result<Option<Symbol>, String> {
-        match v {
-            RhsValue::Const(c) => Ok(Some(*c)),
-            RhsValue::Var(x) if b[*x as usize].is_some() => Ok(b[*x as usize]),
-            _ => self.eval(v, b, letters, level, out),
-        }
-    }
-
     pub(super) fn eval(
         &mut self,
         v: &RhsValue,
@@ -1038,30 +1025,42 @@ impl Agent {
                     Some(s)
                 }
             },
-            RhsValue::Call(name, args) => {
-                let mut vals = Vec::with_capacity(args.len());
-                for a in args {
-                    match self.eval(a, b, letters, level, out)? {
-                        Some(s) => vals.push(s),
-                        None => return Err(format!("an argument of ({name}) has no value")),
-                    }
-                }
-                let decisions = self.stats.decisions;
-                let mut cx = FnCtx {
-                    syms: &mut self.syms,
-                    rng: &mut self.rng,
-                    out,
-                    halt: &mut self.halt,
-                    gensym: &mut self.gensym,
-                    decisions,
-                };
-                rhs::call(name, &vals, &mut cx)?
-            }
+            RhsValue::Call(name, args) => self.eval_call(name, args, b, letters, level, out)?,
         })
     }
 
+    /// A right-hand-side function call: its arguments, then the function.
+    #[inline(never)]
+    fn eval_call(
+        &mut self,
+        name: &str,
+        args: &[RhsValue],
+        b: &mut [Option<Symbol>],
+        letters: &[char],
+        level: u32,
+        out: &mut String,
+    ) -> Result<Option<Symbol>, String> {
+        let mut vals = Vec::with_capacity(args.len());
+        for a in args {
+            match self.eval(a, b, letters, level, out)? {
+                Some(s) => vals.push(s),
+                None => return Err(format!("an argument of ({name}) has no value")),
+            }
+        }
+        let decisions = self.stats.decisions;
+        let mut cx = FnCtx {
+            syms: &mut self.syms,
+            rng: &mut self.rng,
+            out,
+            halt: &mut self.halt,
+            gensym: &mut self.gensym,
+            decisions,
+        };
+        rhs::call(name, &vals, &mut cx)
+    }
+
     /// The key of the instantiation a match becomes: its `MatchId`, doubled (the matcher
-    /// never reuses one); justifications take the odd keys (`next_inst`), so the two never
+    /// never reuses one); justifications take the odd keys (`next_justification`), so the two never
     /// meet and a retraction finds its instantiation without a second map.
     #[inline]
     pub(super) fn match_key(id: MatchId) -> u64 {
@@ -1090,8 +1089,7 @@ impl Agent {
                     referent,
                 } => {
                     let r = (|| -> Result<Option<MadePref>, String> {
-                        let Some(idv) =
-                            self.eval_field(id, &mut b, &prod.letters, p.level, &mut out)?
+                        let Some(idv) = self.eval(id, &mut b, &prod.letters, p.level, &mut out)?
                         else {
                             return Ok(None);
                         };
@@ -1102,18 +1100,16 @@ impl Agent {
                             ));
                         }
                         let lvl = self.level_of(idv);
-                        let Some(at) =
-                            self.eval_field(attr, &mut b, &prod.letters, lvl, &mut out)?
+                        let Some(at) = self.eval(attr, &mut b, &prod.letters, lvl, &mut out)?
                         else {
                             return Ok(None);
                         };
-                        let Some(val) =
-                            self.eval_field(value, &mut b, &prod.letters, lvl, &mut out)?
+                        let Some(val) = self.eval(value, &mut b, &prod.letters, lvl, &mut out)?
                         else {
                             return Ok(None);
                         };
                         let rf = match referent {
-                            Some(r) => self.eval_field(r, &mut b, &prod.letters, lvl, &mut out)?,
+                            Some(r) => self.eval(r, &mut b, &prod.letters, lvl, &mut out)?,
                             None => None,
                         };
                         Ok(Some((idv, at, val, rf)))
@@ -1151,8 +1147,9 @@ impl Agent {
                     }
                 }
                 Action::Call(name, args) => {
-                    let call = RhsValue::Call(name.clone(), args.clone());
-                    if let Err(e) = self.eval(&call, &mut b, &prod.letters, p.level, &mut out) {
+                    if let Err(e) =
+                        self.eval_call(name, args, &mut b, &prod.letters, p.level, &mut out)
+                    {
                         self.warn(format!("{}: {e}", prod.name));
                     }
                 }

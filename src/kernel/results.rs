@@ -501,8 +501,8 @@ impl Agent {
         if !matches && !o {
             return None;
         }
-        let jkey = self.next_inst << 1 | 1;
-        self.next_inst += 1;
+        let jkey = self.next_justification << 1 | 1;
+        self.next_justification += 1;
         // The justification's record: its grounds, keeping their traces alive.
         for t in grounds.iter().filter_map(|c| c.trace) {
             if let Some(r) = self.records.get_mut(&t) {
