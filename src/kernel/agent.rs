@@ -63,6 +63,10 @@ pub struct Settings {
     pub stop_phase: Phase,
     /// How indifferent candidates are chosen.
     pub exploration: Exploration,
+    /// Decide a large non-context slot by the values whose preferences changed (the
+    /// default). Off, each decision passes over all of the slot's preferences and WMEs:
+    /// the same outcome in the same order, slower; kept for cross-checking.
+    pub by_changed_values: bool,
 }
 
 impl Default for Settings {
@@ -72,6 +76,7 @@ impl Default for Settings {
             max_goal_depth: 100,
             stop_phase: Phase::Apply,
             exploration: Exploration::default(),
+            by_changed_values: true,
         }
     }
 }
@@ -217,6 +222,9 @@ const BUFFERED_ADD: u8 = 1;
 const BUFFERED_REMOVE: u8 = 2;
 /// Up to this many slots per identifier, `find_slot` scans the identifier's list.
 const FEW_SLOTS: usize = 16;
+/// A non-context slot with more acceptable preferences or WMEs than this is decided by
+/// its changed values when they are few (`decide_changed_values`).
+const BIG_SLOT: usize = 16;
 
 /// A Soar agent.
 pub struct Agent {
@@ -244,6 +252,8 @@ pub struct Agent {
     pub(super) slot_marks: (super::prefs::Marks, super::prefs::Marks),
     pub(super) prefs: Vec<Option<Pref>>,
     pub(super) free_prefs: Vec<u32>,
+    /// Per goal level (by level): its preferences in temporary memory, for removing it.
+    pub(super) level_prefs: Vec<super::prefs::LevelPrefs>,
     pub(super) slots: Vec<Slot>,
     /// `(id, attr)` → slot, for the identifiers with more than `FEW_SLOTS` slots only.
     pub(super) slot_index: FxMap<(Symbol, Symbol), usize>,
@@ -344,6 +354,7 @@ impl Agent {
             slot_marks: Default::default(),
             prefs: Vec::new(),
             free_prefs: Vec::new(),
+            level_prefs: Vec::new(),
             slots: Vec::new(),
             slot_index: FxMap::default(),
             changed_slots: Vec::new(),
@@ -1398,9 +1409,15 @@ impl Agent {
             .position(|q| self.pref(*q).level >= p.level)
             .unwrap_or(list.len());
         self.slots[s].lists[p.ty.index()].insert(pos, pid);
+        if !self.slots[s].context && matches!(p.ty, PrefType::Acceptable | PrefType::Reject) {
+            self.slots[s].note_changed_value(p.value, BIG_SLOT);
+        }
         let q = self.prefs[pid.0 as usize].as_mut().expect("live");
         q.in_tm = true;
         q.slot = s as u32;
+        if p.level >= 2 {
+            self.note_level_pref(p.level, pid);
+        }
         self.mark_changed(s);
         self.link_added(Some(p.id), p.value);
         if let Some(r) = p.referent {
@@ -1417,6 +1434,30 @@ impl Agent {
         true
     }
 
+    /// Remember that `pid` went into temporary memory at substate level `level`.
+    fn note_level_pref(&mut self, level: u32, pid: PrefId) {
+        let l = level as usize;
+        if self.level_prefs.len() <= l {
+            self.level_prefs.resize_with(l + 1, Default::default);
+        }
+        let prefs = &self.prefs;
+        self.level_prefs[l].push(pid, |p| live_at(prefs, p, level));
+    }
+
+    /// The preferences in temporary memory at goal level `level`, in id order; the
+    /// level's list is left empty (its goal is being removed).
+    pub(super) fn take_level_prefs(&mut self, level: u32) -> Vec<PrefId> {
+        let prefs = &self.prefs;
+        match self.level_prefs.get_mut(level as usize) {
+            Some(l) if level >= 2 => l.take(|p| live_at(prefs, p, level)),
+            // The top level is not tracked (its goal goes only with the agent): scan.
+            _ => (0..prefs.len() as u32)
+                .map(PrefId)
+                .filter(|p| live_at(prefs, *p, level))
+                .collect(),
+        }
+    }
+
     pub(super) fn prod_name(&self, i: usize) -> String {
         self.prods
             .get(i)
@@ -1430,6 +1471,9 @@ impl Agent {
         let s = p.slot as usize;
         debug_assert!(self.slots[s].id == p.id && self.slots[s].attr == p.attr);
         self.slots[s].lists[p.ty.index()].remove(pid);
+        if !self.slots[s].context && matches!(p.ty, PrefType::Acceptable | PrefType::Reject) {
+            self.slots[s].note_changed_value(p.value, BIG_SLOT);
+        }
         self.mark_changed(s);
         self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = false;
         self.link_removed(Some(p.id), p.value);
@@ -1516,7 +1560,22 @@ impl Agent {
                 self.sync_acceptable_wmes(s);
                 continue;
             }
-            self.slots[s].changed = false;
+            let slot = &mut self.slots[s];
+            slot.changed = false;
+            // Changes noted while deciding (a substate removed) are for the next decision.
+            let many = std::mem::replace(&mut slot.many_changed, false);
+            let big = slot.of(PrefType::Acceptable).len() > BIG_SLOT || slot.wmes.len() > BIG_SLOT;
+            if big && !many && self.settings.by_changed_values {
+                let mut values = std::mem::take(&mut slot.changed_values);
+                self.decide_changed_values(s, &values);
+                if self.slots[s].changed_values.is_empty() {
+                    // Keep the list's storage.
+                    values.clear();
+                    self.slots[s].changed_values = values;
+                }
+                continue;
+            }
+            slot.changed_values.clear();
             if self.decide_single_value_slot(s) {
                 continue;
             }
@@ -1573,6 +1632,82 @@ impl Agent {
             changed.clear();
             self.changed_slots = changed;
         }
+    }
+
+    /// A large non-context slot (a state's thousand `^count` values) whose changes since
+    /// its last decision touch only `values`: every other value kept its preferences, so
+    /// it keeps its WME or its lack of one, and only these values are decided. Does
+    /// exactly what the general path of `decide_non_context_slots` would, in the same
+    /// order (removals in the slot's order, additions in candidate order), with passes
+    /// that compare values instead of hashing each of the slot's values.
+    fn decide_changed_values(&mut self, s: usize, values: &[Symbol]) {
+        if values.is_empty() {
+            return;
+        }
+        let slot = &self.slots[s];
+        let value = |p: &PrefId| self.pref(*p).value;
+        // Per changed value: its first acceptable preference (position, id), rejected,
+        // and its WME's position.
+        let mut first: Vec<Option<(usize, PrefId)>> = vec![None; values.len()];
+        for (i, p) in slot.of(PrefType::Acceptable).iter().enumerate() {
+            let v = value(p);
+            if let Some(k) = values.iter().position(|x| *x == v)
+                && first[k].is_none()
+            {
+                first[k] = Some((i, *p));
+            }
+        }
+        let mut rejected = vec![false; values.len()];
+        for p in slot.of(PrefType::Reject) {
+            let v = value(p);
+            if let Some(k) = values.iter().position(|x| *x == v) {
+                rejected[k] = true;
+            }
+        }
+        let mut gone: Vec<(usize, WmeId)> = Vec::new();
+        let mut had = vec![false; values.len()];
+        for (i, (v, w)) in slot.wmes.iter().enumerate() {
+            if let Some(k) = values.iter().position(|x| x == v) {
+                had[k] = true;
+                if first[k].is_none() || rejected[k] {
+                    gone.push((i, *w));
+                }
+            }
+        }
+        // Candidates come in reverse order of first appearance (see `non_context_values`).
+        let mut added: Vec<(usize, Symbol, PrefId)> = (0..values.len())
+            .filter(|&k| !had[k] && !rejected[k])
+            .filter_map(|k| first[k].map(|(i, p)| (i, values[k], p)))
+            .collect();
+        if gone.is_empty() && added.is_empty() {
+            return;
+        }
+        added.sort_unstable_by_key(|a| std::cmp::Reverse(a.0));
+        let mut wmes = std::mem::take(&mut self.slots[s].wmes);
+        if !gone.is_empty() {
+            let mut k = 0;
+            let mut i = 0;
+            wmes.retain(|_| {
+                let drop = gone.get(k).is_some_and(|g| g.0 == i);
+                k += drop as usize;
+                i += 1;
+                !drop
+            });
+        }
+        for &(_, w) in &gone {
+            self.gds_check_removal(w);
+            self.wm_remove(w);
+        }
+        let (id, attr) = (self.slots[s].id, self.slots[s].attr);
+        let mut made: Vec<(Symbol, WmeId)> = Vec::with_capacity(added.len());
+        for (_, v, cand) in added {
+            let w = self.wm_add(id, attr, v, false);
+            made.push((v, w));
+            self.gds_for_new_wme(s, cand);
+        }
+        // New values go in front, the newest first, as in the general path.
+        wmes.splice(0..0, made.into_iter().rev());
+        self.slots[s].wmes = wmes;
     }
 
     /// The common non-context slot, decided without building value lists: at most one
@@ -1677,4 +1812,11 @@ impl Agent {
         self.ownership();
         self.flush_wm();
     }
+}
+
+/// Whether preference `p` is in temporary memory at goal level `level`.
+fn live_at(prefs: &[Option<Pref>], p: PrefId, level: u32) -> bool {
+    prefs[p.0 as usize]
+        .as_ref()
+        .is_some_and(|x| x.level == level && x.in_tm)
 }

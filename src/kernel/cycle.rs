@@ -154,14 +154,7 @@ impl Agent {
             let slot = goal.slot;
             self.remove_operator(slot);
             let level = goal.level;
-            let doomed: Vec<PrefId> = (0..self.prefs.len() as u32)
-                .map(PrefId)
-                .filter(|p| {
-                    self.prefs[p.0 as usize]
-                        .as_ref()
-                        .is_some_and(|x| x.level == level && x.in_tm)
-                })
-                .collect();
+            let doomed = self.take_level_prefs(level);
             for p in doomed {
                 self.remove_pref_from_tm(p);
                 let inst = self.pref(p).inst;

@@ -119,6 +119,10 @@ pub struct Pref {
     pub origin: Option<u64>,
 }
 
+/// A non-context slot keeps up to this many changed values between decisions; beyond,
+/// deciding it means passing over all of its preferences and WMEs anyway.
+pub const CHANGED_VALUES: usize = 8;
+
 /// All preferences and WMEs for one `(id ^attr)`.
 #[derive(Clone, Debug)]
 pub struct Slot {
@@ -136,6 +140,12 @@ pub struct Slot {
     pub acceptable_wmes: Vec<(Symbol, WmeId)>,
     /// Preferences changed since the slot was last decided.
     pub changed: bool,
+    /// For a non-context slot: the values whose acceptable or reject preferences changed
+    /// since it was last decided, when they are few (see [`Slot::note_changed_value`]);
+    /// only those values can have gained or lost their WME.
+    pub changed_values: Vec<Symbol>,
+    /// More values changed than `changed_values` keeps: decide the whole slot.
+    pub many_changed: bool,
     /// Queued in the agent's list of changed slots.
     pub queued: bool,
 }
@@ -151,7 +161,29 @@ impl Slot {
             wmes: Vec::new(),
             acceptable_wmes: Vec::new(),
             changed: false,
+            changed_values: Vec::new(),
+            many_changed: false,
             queued: false,
+        }
+    }
+
+    /// Note that the acceptable or reject preferences for `v` changed. Only a slot with
+    /// more than `big` preferences or WMEs keeps the values (a small one is decided whole,
+    /// and a change made while it was small has it decided whole once more).
+    pub fn note_changed_value(&mut self, v: Symbol, big: usize) {
+        if self.many_changed || self.changed_values.contains(&v) {
+            return;
+        }
+        if self.of(PrefType::Acceptable).len() <= big && self.wmes.len() <= big {
+            self.many_changed = true;
+            self.changed_values.clear();
+            return;
+        }
+        if self.changed_values.len() == CHANGED_VALUES {
+            self.many_changed = true;
+            self.changed_values.clear();
+        } else {
+            self.changed_values.push(v);
         }
     }
 
@@ -174,6 +206,8 @@ impl Slot {
         self.wmes.clear();
         self.acceptable_wmes.clear();
         self.changed = false;
+        self.changed_values.clear();
+        self.many_changed = false;
         self.queued = false;
     }
 
@@ -276,6 +310,44 @@ impl Marks {
             Symbol::Id(i) => self.ids.get(i as usize) == Some(&self.stamp),
             _ => self.others.contains(&v),
         }
+    }
+}
+
+/// The preferences put in temporary memory at one goal level, so that removing a
+/// substate visits its own preferences instead of every preference of the agent (a
+/// state no-change substate made and removed each decision, beside thousands of
+/// top-level preferences). Entries are never taken out one by one: one whose preference
+/// left temporary memory, or whose id was reused at another level, is skipped when the
+/// list is read; the list is compacted each time it doubles, so it stays within twice
+/// the live ones at constant amortised cost per preference.
+#[derive(Debug, Default)]
+pub(super) struct LevelPrefs {
+    list: Vec<PrefId>,
+    compact_at: usize,
+}
+
+impl LevelPrefs {
+    /// Add `p`; `live` says whether an entry still counts.
+    pub(super) fn push(&mut self, p: PrefId, live: impl Fn(PrefId) -> bool) {
+        self.list.push(p);
+        if self.list.len() > self.compact_at.max(32) {
+            self.compact(live);
+            self.compact_at = 2 * self.list.len();
+        }
+    }
+
+    /// The entries that still count, in id order and without repeats (the order a scan
+    /// of all preferences would give); the list is left empty.
+    pub(super) fn take(&mut self, live: impl Fn(PrefId) -> bool) -> Vec<PrefId> {
+        self.compact(live);
+        self.compact_at = 0;
+        std::mem::take(&mut self.list)
+    }
+
+    fn compact(&mut self, live: impl Fn(PrefId) -> bool) {
+        self.list.sort_unstable_by_key(|p| p.0);
+        self.list.dedup();
+        self.list.retain(|p| live(*p));
     }
 }
 
@@ -528,6 +600,27 @@ mod tests {
         assert_eq!((&l).into_iter().count(), 3);
         l.clear();
         assert!(l.is_empty() && l.first().is_none());
+    }
+
+    #[test]
+    fn level_prefs_give_the_live_ones_in_id_order_once_each() {
+        let mut l = LevelPrefs::default();
+        // Multiples of 3 are live; the others left temporary memory.
+        let live = |p: PrefId| p.0.is_multiple_of(3);
+        // Pushed out of order and twice each, past several compactions.
+        for _ in 0..2 {
+            for i in (0..300u32).rev() {
+                l.push(PrefId(i * 7 % 300), live);
+            }
+        }
+        assert!(
+            l.list.len() <= 2 * 100 + 32,
+            "compaction keeps it near the live ones"
+        );
+        let got: Vec<u32> = l.take(live).iter().map(|p| p.0).collect();
+        let want: Vec<u32> = (0..300).filter(|i: &u32| i.is_multiple_of(3)).collect();
+        assert_eq!(got, want);
+        assert!(l.take(live).is_empty(), "take leaves the list empty");
     }
 
     #[test]
