@@ -3,8 +3,9 @@
 //! Conditions form a set, so any order has the same meaning; the order only decides how
 //! many partial matches the network builds. The planner is greedy: at each step it takes
 //! the positive pattern with the smallest estimated number of matches per incoming token
-//! given the variables bound so far (a pattern whose fields are all known is a check;
-//! one reached by a bound value through a constant attribute is a hashed lookup; a
+//! given the variables bound so far (a pattern whose fields are all known is a check, and
+//! checks go before any pattern that binds; one reached by a bound value through a
+//! constant attribute is a hashed lookup; a
 //! pattern connected to nothing is a cross product and comes last; an augmentation of the
 //! selected operator has one value, whatever `multi-attributes` says), breaking ties in
 //! favour of the object bound most recently (so an object's attributes are tested
@@ -232,16 +233,22 @@ fn best_positive(
             .max()
             .unwrap_or(0)
     };
-    let mut best: Option<(usize, (f64, usize), f64)> = None;
+    let mut best: Option<(usize, (bool, f64, usize), f64)> = None;
     let mut after = bound.to_vec();
     for (k, &i) in pos.iter().enumerate() {
         let Cond::Pos(p) = &conds[i] else { continue };
         let raw = cost(p, bound, hints);
+        // A pattern that binds no new variable (a check, or a filter like `^sex <> <s1>`)
+        // adds no partial matches beyond the values it tests: it goes before any pattern
+        // that binds something, however promising that one's look-ahead.
+        let binds = eq_vars(p).any(|v| !bound[v as usize]);
         let ahead = lookahead(conds, pos, p, raw, bound, hints, &mut after);
-        let key = (raw * ahead, recency(p));
+        let key = (binds, raw * ahead, recency(p));
         let better = match best {
             None => true,
-            Some((_, b, _)) => key.0 < b.0 || (key.0 == b.0 && key.1 > b.1),
+            Some((_, b, _)) => {
+                key.0 < b.0 || (key.0 == b.0 && (key.1 < b.1 || (key.1 == b.1 && key.2 > b.2)))
+            }
         };
         if better {
             best = Some((k, key, raw));
@@ -250,8 +257,10 @@ fn best_positive(
     best.map(|(k, _, c)| (k, c))
 }
 
-/// One step of look-ahead for the greedy planner: how much the constant checks that
-/// pattern `p` (one of `conds`) makes possible will cut its matches. A pattern reaching an
+/// One step of look-ahead for the greedy planner: how much the checks that pattern `p`
+/// (one of `conds`) makes possible on the object it reaches — a constant value, or a
+/// variable bound by then (Hanoi's `(<h> ^on <source-peg>)` once `(<h> ^disk <m-disk>)`
+/// found `<h>`) — will cut its matches. A pattern reaching an
 /// object whose `^name 11` is then tested is cheaper than its fan-out says; without this a
 /// declared multi-valued attribute (`multi-attributes disk 7`) can lead the planner into
 /// chains of unconstrained objects (Towers of Hanoi's success test: 2^k partial matches).
@@ -284,13 +293,14 @@ fn lookahead(
         let reaches =
             q.id.iter()
                 .any(|t| matches!(t, Test::Eq(Operand::Var(v)) if fresh.contains(v)));
-        let constant_value = q
-            .value
-            .iter()
-            .any(|t| matches!(t, Test::Eq(Operand::Const(_))));
+        let value_known = q.value.iter().any(|t| match t {
+            Test::Eq(Operand::Const(_)) => true,
+            Test::Eq(Operand::Var(v)) => after[*v as usize],
+            _ => false,
+        });
         let [id, attr, value] = q.fields().map(|fl| field_known(fl, after));
         if reaches
-            && constant_value
+            && value_known
             && id != Known::Free
             && attr != Known::Free
             && value != Known::Free
@@ -439,6 +449,71 @@ mod tests {
         let order = plan(&conds, &bound, &hints(&conds));
         let at = |i| order.iter().position(|&x| x == i).expect("placed");
         assert!(at(2) < at(4) && at(4) < at(3), "{order:?}");
+    }
+
+    /// Towers of Hanoi's `apply*move-disk*target-not-clear`, after the operator's fields:
+    /// the moved disk's holds object, found by value, makes `(<h> ^on <source-peg>)` and
+    /// `(state <s> ^holds <h>)` checks, so it goes before the state's upper disks (a
+    /// fan-out of three that nothing narrows until later).
+    #[test]
+    fn a_lookup_that_makes_checks_of_variable_tests_goes_first() {
+        let mut syms = Symbols::new();
+        let (upper, disk, on, holds) = (
+            syms.str("upper-disk"),
+            syms.str("disk"),
+            syms.str("on"),
+            syms.str("holds"),
+        );
+        let c = |s| vec![Test::Eq(Operand::Const(s))];
+        let mut sid = v(0);
+        sid.push(Test::Goal);
+        // <s> 0, <m-disk> 2, <source-peg> 3, <target-peg> 4 are bound by the operator.
+        let conds = vec![
+            Cond::Pos(pat(sid.clone(), c(upper), v(5))), // A: ^upper-disk <o-disk>
+            Cond::Pos(pat(v(6), c(disk), v(2))),         // B: (<h> ^disk <m-disk>)
+            Cond::Pos(pat(v(6), c(on), v(3))),           // C: (<h> ^on <source-peg>)
+            Cond::Pos(pat(sid, c(holds), v(6))),         // D: (state <s> ^holds <h>)
+            Cond::Pos(pat(v(7), c(disk), v(5))),         // E: (<i> ^disk <o-disk>)
+            Cond::Pos(pat(v(7), c(on), v(4))),           // F: (<i> ^on <target-peg>)
+        ];
+        let mut h = hints(&conds);
+        // Disks and pegs are objects (other conditions of the rule test their fields).
+        h.id_vars = vec![true; 8];
+        let bound = [true, true, true, true, true, false, false, false];
+        let order = plan(&conds, &bound, &h);
+        let at = |i| order.iter().position(|&x| x == i).expect("placed");
+        assert!(at(1).max(at(2)).max(at(3)) < at(0), "{order:?}");
+    }
+
+    /// CountTest's `apply*no-next-test`: the constant check on the current test goes
+    /// before the selected operator, though the operator's look-ahead (it makes a check
+    /// of `(<o> ^current-test <ct>)`) promises fewer matches than a check keeps.
+    #[test]
+    fn a_check_goes_before_any_pattern_that_binds() {
+        let mut syms = Symbols::new();
+        let (current, next, operator, nil) = (
+            syms.str("current-test"),
+            syms.str("next-test"),
+            syms.str("operator"),
+            syms.str("nil"),
+        );
+        let c = |s| vec![Test::Eq(Operand::Const(s))];
+        let mut sid = v(0);
+        sid.push(Test::Goal);
+        let conds = vec![
+            Cond::Pos(pat(sid.clone(), c(current), v(1))),
+            Cond::Pos(pat(v(1), c(next), c(nil))),
+            Cond::Pos(pat(sid, c(operator), v(2))),
+            Cond::Pos(pat(v(2), c(current), v(1))),
+        ];
+        let rule = Rule {
+            name: "t".into(),
+            conds: conds.clone(),
+            nvars: 3,
+            var_names: vec![],
+        };
+        let h = Hints::for_rule(&rule, &FxMap::default(), Some(operator));
+        assert_eq!(plan(&conds, &[false; 3], &h), vec![0, 1, 2, 3]);
     }
 
     #[test]
