@@ -246,9 +246,11 @@ fn best_positive(
         let key = (binds, raw * ahead, recency(p));
         let better = match best {
             None => true,
-            Some((_, b, _)) => {
-                key.0 < b.0 || (key.0 == b.0 && (key.1 < b.1 || (key.1 == b.1 && key.2 > b.2)))
-            }
+            Some((_, b, _)) => match key.0.cmp(&b.0) {
+                std::cmp::Ordering::Less => true,
+                std::cmp::Ordering::Greater => false,
+                std::cmp::Ordering::Equal => key.1 < b.1 || (key.1 == b.1 && key.2 > b.2),
+            },
         };
         if better {
             best = Some((k, key, raw));
