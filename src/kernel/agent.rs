@@ -222,9 +222,6 @@ const BUFFERED_ADD: u8 = 1;
 const BUFFERED_REMOVE: u8 = 2;
 /// Up to this many slots per identifier, `find_slot` scans the identifier's list.
 const FEW_SLOTS: usize = 16;
-/// A non-context slot with more acceptable preferences or WMEs than this is decided by
-/// its changed values when they are few (`decide_changed_values`).
-const BIG_SLOT: usize = 16;
 
 /// A Soar agent.
 pub struct Agent {
@@ -1410,7 +1407,7 @@ impl Agent {
             .unwrap_or(list.len());
         self.slots[s].lists[p.ty.index()].insert(pos, pid);
         if !self.slots[s].context && matches!(p.ty, PrefType::Acceptable | PrefType::Reject) {
-            self.slots[s].note_changed_value(p.value, BIG_SLOT);
+            self.slots[s].note_changed_value(p.value);
         }
         let q = self.prefs[pid.0 as usize].as_mut().expect("live");
         q.in_tm = true;
@@ -1448,14 +1445,17 @@ impl Agent {
     /// level's list is left empty (its goal is being removed).
     pub(super) fn take_level_prefs(&mut self, level: u32) -> Vec<PrefId> {
         let prefs = &self.prefs;
-        match self.level_prefs.get_mut(level as usize) {
-            Some(l) if level >= 2 => l.take(|p| live_at(prefs, p, level)),
+        if level < 2 {
             // The top level is not tracked (its goal goes only with the agent): scan.
-            _ => (0..prefs.len() as u32)
+            return (0..prefs.len() as u32)
                 .map(PrefId)
                 .filter(|p| live_at(prefs, *p, level))
-                .collect(),
+                .collect();
         }
+        // A level that never had a preference has no list.
+        self.level_prefs
+            .get_mut(level as usize)
+            .map_or_else(Vec::new, |l| l.take(|p| live_at(prefs, p, level)))
     }
 
     pub(super) fn prod_name(&self, i: usize) -> String {
@@ -1472,7 +1472,7 @@ impl Agent {
         debug_assert!(self.slots[s].id == p.id && self.slots[s].attr == p.attr);
         self.slots[s].lists[p.ty.index()].remove(pid);
         if !self.slots[s].context && matches!(p.ty, PrefType::Acceptable | PrefType::Reject) {
-            self.slots[s].note_changed_value(p.value, BIG_SLOT);
+            self.slots[s].note_changed_value(p.value);
         }
         self.mark_changed(s);
         self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = false;
@@ -1564,8 +1564,7 @@ impl Agent {
             slot.changed = false;
             // Changes noted while deciding (a substate removed) are for the next decision.
             let many = std::mem::replace(&mut slot.many_changed, false);
-            let big = slot.of(PrefType::Acceptable).len() > BIG_SLOT || slot.wmes.len() > BIG_SLOT;
-            if big && !many && self.settings.by_changed_values {
+            if slot.is_big() && !many && self.settings.by_changed_values {
                 let mut values = std::mem::take(&mut slot.changed_values);
                 self.decide_changed_values(s, &values);
                 if self.slots[s].changed_values.is_empty() {
@@ -1646,8 +1645,8 @@ impl Agent {
         }
         let slot = &self.slots[s];
         let value = |p: &PrefId| self.pref(*p).value;
-        // Per changed value: its first acceptable preference (position, id), rejected,
-        // and its WME's position.
+        // Per changed value: its first acceptable preference (position, id), whether it
+        // is rejected, whether it has a WME.
         let mut first: Vec<Option<(usize, PrefId)>> = vec![None; values.len()];
         for (i, p) in slot.of(PrefType::Acceptable).iter().enumerate() {
             let v = value(p);
@@ -1664,13 +1663,13 @@ impl Agent {
                 rejected[k] = true;
             }
         }
-        let mut gone: Vec<(usize, WmeId)> = Vec::new();
+        let mut gone: Vec<WmeId> = Vec::new();
         let mut had = vec![false; values.len()];
-        for (i, (v, w)) in slot.wmes.iter().enumerate() {
+        for (v, w) in &slot.wmes {
             if let Some(k) = values.iter().position(|x| x == v) {
                 had[k] = true;
                 if first[k].is_none() || rejected[k] {
-                    gone.push((i, *w));
+                    gone.push(*w);
                 }
             }
         }
@@ -1685,16 +1684,9 @@ impl Agent {
         added.sort_unstable_by_key(|a| std::cmp::Reverse(a.0));
         let mut wmes = std::mem::take(&mut self.slots[s].wmes);
         if !gone.is_empty() {
-            let mut k = 0;
-            let mut i = 0;
-            wmes.retain(|_| {
-                let drop = gone.get(k).is_some_and(|g| g.0 == i);
-                k += drop as usize;
-                i += 1;
-                !drop
-            });
+            wmes.retain(|(_, w)| !gone.contains(w));
         }
-        for &(_, w) in &gone {
+        for &w in &gone {
             self.gds_check_removal(w);
             self.wm_remove(w);
         }

@@ -123,6 +123,10 @@ pub struct Pref {
 /// deciding it means passing over all of its preferences and WMEs anyway.
 pub const CHANGED_VALUES: usize = 8;
 
+/// A non-context slot with more acceptable preferences or WMEs than this is decided by
+/// its changed values (when they are few); a smaller one is decided whole.
+pub const BIG_SLOT: usize = 16;
+
 /// All preferences and WMEs for one `(id ^attr)`.
 #[derive(Clone, Debug)]
 pub struct Slot {
@@ -167,19 +171,19 @@ impl Slot {
         }
     }
 
-    /// Note that the acceptable or reject preferences for `v` changed. Only a slot with
-    /// more than `big` preferences or WMEs keeps the values (a small one is decided whole,
-    /// and a change made while it was small has it decided whole once more).
-    pub fn note_changed_value(&mut self, v: Symbol, big: usize) {
+    /// Whether the slot is decided by its changed values ([`BIG_SLOT`]).
+    pub fn is_big(&self) -> bool {
+        self.of(PrefType::Acceptable).len() > BIG_SLOT || self.wmes.len() > BIG_SLOT
+    }
+
+    /// Note that the acceptable or reject preferences for `v` changed. Only a big slot
+    /// keeps the values (a small one is decided whole, and a change made while it was
+    /// small has it decided whole once more).
+    pub fn note_changed_value(&mut self, v: Symbol) {
         if self.many_changed || self.changed_values.contains(&v) {
             return;
         }
-        if self.of(PrefType::Acceptable).len() <= big && self.wmes.len() <= big {
-            self.many_changed = true;
-            self.changed_values.clear();
-            return;
-        }
-        if self.changed_values.len() == CHANGED_VALUES {
+        if !self.is_big() || self.changed_values.len() == CHANGED_VALUES {
             self.many_changed = true;
             self.changed_values.clear();
         } else {

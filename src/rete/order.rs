@@ -394,14 +394,24 @@ mod tests {
     fn v(x: Var) -> Vec<Test> {
         vec![Test::Eq(Operand::Var(x))]
     }
+    fn c(s: Symbol) -> Vec<Test> {
+        vec![Test::Eq(Operand::Const(s))]
+    }
+    /// `state <x>`: variable `x`, tested to be a goal.
+    fn state(x: Var) -> Vec<Test> {
+        vec![Test::Eq(Operand::Var(x)), Test::Goal]
+    }
     fn hints(conds: &[Cond]) -> Hints {
+        hints_with(conds, None)
+    }
+    fn hints_with(conds: &[Cond], operator: Option<Symbol>) -> Hints {
         let rule = Rule {
             name: "t".into(),
             conds: conds.to_vec(),
             nvars: 8,
             var_names: vec![],
         };
-        Hints::for_rule(&rule, &FxMap::default(), None)
+        Hints::for_rule(&rule, &FxMap::default(), operator)
     }
 
     #[test]
@@ -413,9 +423,7 @@ mod tests {
             syms.str("seating"),
             syms.str("name2"),
         );
-        let c = |s| vec![Test::Eq(Operand::Const(s))];
-        let mut sid = v(0);
-        sid.push(Test::Goal);
+        let sid = state(0);
         // (state <s> ^seating <st> ^guest <g>) (<st> ^name2 <n>) (<g> ^name <n>)
         let conds = vec![
             Cond::Pos(pat(sid.clone(), c(seating), v(3))),
@@ -435,9 +443,7 @@ mod tests {
     fn relational_filter_before_existence_check() {
         let mut syms = Symbols::new();
         let (guest, hobby, sex) = (syms.str("guest"), syms.str("hobby"), syms.str("sex"));
-        let c = |s| vec![Test::Eq(Operand::Const(s))];
-        let mut sid = v(0);
-        sid.push(Test::Goal);
+        let sid = state(0);
         // (<g1> ^hobby <h> ^sex <s1>) (<g2> ^hobby <h>) (state <s> ^guest <g2>)
         // (<g2> ^sex <> <s1>), with <s>, <g1> bound above.
         let conds = vec![
@@ -466,9 +472,7 @@ mod tests {
             syms.str("on"),
             syms.str("holds"),
         );
-        let c = |s| vec![Test::Eq(Operand::Const(s))];
-        let mut sid = v(0);
-        sid.push(Test::Goal);
+        let sid = state(0);
         // <s> 0, <m-disk> 2, <source-peg> 3, <target-peg> 4 are bound by the operator.
         let conds = vec![
             Cond::Pos(pat(sid.clone(), c(upper), v(5))), // A: ^upper-disk <o-disk>
@@ -499,30 +503,21 @@ mod tests {
             syms.str("operator"),
             syms.str("nil"),
         );
-        let c = |s| vec![Test::Eq(Operand::Const(s))];
-        let mut sid = v(0);
-        sid.push(Test::Goal);
+        let sid = state(0);
         let conds = vec![
             Cond::Pos(pat(sid.clone(), c(current), v(1))),
             Cond::Pos(pat(v(1), c(next), c(nil))),
             Cond::Pos(pat(sid, c(operator), v(2))),
             Cond::Pos(pat(v(2), c(current), v(1))),
         ];
-        let rule = Rule {
-            name: "t".into(),
-            conds: conds.clone(),
-            nvars: 3,
-            var_names: vec![],
-        };
-        let h = Hints::for_rule(&rule, &FxMap::default(), Some(operator));
-        assert_eq!(plan(&conds, &[false; 3], &h), vec![0, 1, 2, 3]);
+        let h = hints_with(&conds, Some(operator));
+        assert_eq!(plan(&conds, &[false; 8], &h), vec![0, 1, 2, 3]);
     }
 
     #[test]
     fn negation_placed_when_its_variables_are_bound() {
         let mut syms = Symbols::new();
         let (a, b) = (syms.str("a"), syms.str("b"));
-        let c = |s| vec![Test::Eq(Operand::Const(s))];
         let conds = vec![
             Cond::Neg(pat(v(1), c(b), vec![])),
             Cond::Pos(pat(v(0), c(a), v(1))),
@@ -554,9 +549,7 @@ mod tests {
             syms.str("make-path"),
             syms.str("path-done"),
         );
-        let c = |s| vec![Test::Eq(Operand::Const(s))];
-        let mut sid = v(0);
-        sid.push(Test::Goal);
+        let sid = state(0);
         let acc = |id, attr, value| {
             Cond::Pos(Pattern {
                 id,
@@ -588,9 +581,7 @@ mod tests {
             syms.str("on"),
             syms.str("name"),
         );
-        let c = |s| vec![Test::Eq(Operand::Const(s))];
-        let mut sid = v(0);
-        sid.push(Test::Goal);
+        let sid = state(0);
         let conds = vec![
             Cond::Pos(pat(sid.clone(), c(holds), v(1))),
             Cond::Pos(pat(sid, c(holds), v(2))),
@@ -652,9 +643,7 @@ mod tests {
             syms.str("from"),
             syms.str("upper-disk"),
         );
-        let c = |s| vec![Test::Eq(Operand::Const(s))];
-        let mut sid = v(0);
-        sid.push(Test::Goal);
+        let sid = state(0);
         // (state <s> ^operator <o> ^upper-disk <u>) (<o> ^name move ^disk <d> ^from <f>)
         let conds = vec![
             Cond::Pos(pat(sid.clone(), c(operator), v(1))),
@@ -687,9 +676,7 @@ mod tests {
     fn declared_multi_attributes_change_the_order() {
         let mut syms = Symbols::new();
         let (item, tag, x) = (syms.str("item"), syms.str("tag"), syms.str("x"));
-        let c = |s| vec![Test::Eq(Operand::Const(s))];
-        let mut sid = v(0);
-        sid.push(Test::Goal);
+        let sid = state(0);
         // (state <s> ^item <i>) (<i> ^tag x): by default items are followed from the state;
         // declared as 100 per state, the tagged items are found first.
         let conds = vec![
@@ -710,9 +697,7 @@ mod tests {
     fn r_not_equal_is_not_a_filter() {
         let mut syms = Symbols::new();
         let (evaluation, value) = (syms.str("evaluation"), syms.str("numeric-value"));
-        let c = |s| vec![Test::Eq(Operand::Const(s))];
-        let mut sid = v(0);
-        sid.push(Test::Goal);
+        let sid = state(0);
         let mut e2 = v(2);
         e2.push(Test::Rel(Rel::Ne, Operand::Var(1)));
         // (state <s> ^evaluation <e1> ^evaluation {<> <e1> <e2>})

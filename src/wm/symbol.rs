@@ -6,6 +6,7 @@
 //! relational tests (`<`, `>=`, ...) compare numbers across the two kinds.
 
 use std::cmp::Ordering;
+use std::collections::HashMap;
 use std::fmt;
 
 /// One symbol of working memory.
@@ -95,9 +96,7 @@ pub struct IdInfo {
 #[derive(Clone, Debug, Default)]
 pub struct Symbols {
     strings: Vec<String>,
-    /// Text → string number (the multiply-rotate hash: the kernel interns its
-    /// architectural attributes each time it makes a substate).
-    string_index: crate::rete::store::FxMap<String, u32>,
+    string_index: HashMap<String, u32>,
     /// Per identifier, packed into 8 bytes (an identifier is made per operator, so a long
     /// run makes millions): number << 8 | letter index << 2 | impasse << 1 | goal.
     ids: Vec<u64>,
