@@ -162,6 +162,9 @@ pub fn run(args: &RunArgs) -> ExitCode {
                 }
             }
         }
+        if let Some(s) = agent.network_stats() {
+            let _ = writeln!(out, "matcher:\n{s}");
+        }
     }
     let _ = out.flush();
     match reason {

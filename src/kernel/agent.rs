@@ -215,6 +215,80 @@ pub struct Known {
     pub state: Symbol,
     /// `nil`
     pub nil: Symbol,
+    /// The names on a new state's and its impasse's WMEs, interned once (the kernel makes a
+    /// substate every few decisions in agents that subgoal).
+    pub(super) arch: ArchNames,
+}
+
+/// The attribute and value names of the WMEs the architecture makes for a state.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct ArchNames {
+    pub(super) type_: Symbol,
+    pub(super) superstate: Symbol,
+    pub(super) reward_link: Symbol,
+    pub(super) epmem: Symbol,
+    pub(super) smem: Symbol,
+    pub(super) command: Symbol,
+    pub(super) result: Symbol,
+    pub(super) present_id: Symbol,
+    pub(super) attribute: Symbol,
+    pub(super) impasse: Symbol,
+    pub(super) choices: Symbol,
+    pub(super) multiple: Symbol,
+    pub(super) none: Symbol,
+    pub(super) quiescence: Symbol,
+    pub(super) t: Symbol,
+    pub(super) item: Symbol,
+    pub(super) item_count: Symbol,
+    pub(super) non_numeric: Symbol,
+    pub(super) non_numeric_count: Symbol,
+    /// `^impasse` values by kind: tie, conflict, constraint-failure, no-change.
+    pub(super) tie: Symbol,
+    pub(super) conflict: Symbol,
+    pub(super) constraint_failure: Symbol,
+    pub(super) no_change: Symbol,
+}
+
+impl ArchNames {
+    fn new(syms: &mut Symbols) -> ArchNames {
+        let mut s = |name: &str| syms.str(name);
+        ArchNames {
+            type_: s("type"),
+            superstate: s("superstate"),
+            reward_link: s("reward-link"),
+            epmem: s("epmem"),
+            smem: s("smem"),
+            command: s("command"),
+            result: s("result"),
+            present_id: s("present-id"),
+            attribute: s("attribute"),
+            impasse: s("impasse"),
+            choices: s("choices"),
+            multiple: s("multiple"),
+            none: s("none"),
+            quiescence: s("quiescence"),
+            t: s("t"),
+            item: s("item"),
+            item_count: s("item-count"),
+            non_numeric: s("non-numeric"),
+            non_numeric_count: s("non-numeric-count"),
+            tie: s(ImpasseKind::Tie.symbol()),
+            conflict: s(ImpasseKind::Conflict.symbol()),
+            constraint_failure: s(ImpasseKind::ConstraintFailure.symbol()),
+            no_change: s(ImpasseKind::NoChange.symbol()),
+        }
+    }
+
+    /// The `^impasse` value of `kind`.
+    pub(super) fn impasse_value(&self, kind: ImpasseKind) -> Symbol {
+        match kind {
+            ImpasseKind::None => self.none,
+            ImpasseKind::Tie => self.tie,
+            ImpasseKind::Conflict => self.conflict,
+            ImpasseKind::ConstraintFailure => self.constraint_failure,
+            ImpasseKind::NoChange => self.no_change,
+        }
+    }
 }
 
 /// `Agent::buffered` states.
@@ -334,6 +408,7 @@ impl Agent {
             name: syms.str("name"),
             state: syms.str("state"),
             nil: syms.str("nil"),
+            arch: ArchNames::new(&mut syms),
         };
         let mut a = Agent {
             syms,
@@ -471,6 +546,11 @@ impl Agent {
     pub fn describe(&self, name: &str) -> Option<String> {
         let &i = self.by_name.get(name)?;
         self.matcher.describe(self.rule_of(i), &self.syms)
+    }
+
+    /// The matcher's size and activity so far (see [`Matcher::network_stats`]).
+    pub fn network_stats(&self) -> Option<String> {
+        self.matcher.network_stats()
     }
 
     pub(super) fn rule_of(&self, prod: usize) -> RuleId {

@@ -27,51 +27,52 @@ impl Agent {
         self.syms.mark(s, true, false);
         self.link_added(None, s);
         let mut wmes = Vec::new();
-        let ty = self.syms.str("type");
+        let n = self.known.arch;
+        let ty = n.type_;
         let state = self.known.state;
         wmes.push(self.wm_add(s, ty, state, false));
-        let sup_attr = self.syms.str("superstate");
+        let sup_attr = n.superstate;
         let sup = superstate.unwrap_or(self.known.nil);
         wmes.push(self.wm_add(s, sup_attr, sup, false));
         let r = self.new_id('R', level);
-        let a = self.syms.str("reward-link");
+        let a = n.reward_link;
         wmes.push(self.wm_add(s, a, r, false));
         let e = self.new_id('E', level);
-        let a = self.syms.str("epmem");
+        let a = n.epmem;
         wmes.push(self.wm_add(s, a, e, false));
         let c = self.new_id('C', level);
-        let a = self.syms.str("command");
+        let a = n.command;
         wmes.push(self.wm_add(e, a, c, false));
         let r2 = self.new_id('R', level);
-        let a = self.syms.str("result");
+        let a = n.result;
         wmes.push(self.wm_add(e, a, r2, false));
-        let a = self.syms.str("present-id");
+        let a = n.present_id;
         wmes.push(self.wm_add(e, a, Symbol::Int(1), false));
         let l = self.new_id('L', level);
-        let a = self.syms.str("smem");
+        let a = n.smem;
         wmes.push(self.wm_add(s, a, l, false));
         let c2 = self.new_id('C', level);
-        let a = self.syms.str("command");
+        let a = n.command;
         wmes.push(self.wm_add(l, a, c2, false));
         let r3 = self.new_id('R', level);
-        let a = self.syms.str("result");
+        let a = n.result;
         wmes.push(self.wm_add(l, a, r3, false));
         if let Some(at) = attribute {
-            let a = self.syms.str("attribute");
+            let a = n.attribute;
             wmes.push(self.wm_add(s, a, at, false));
         }
         if superstate.is_some() {
-            let a = self.syms.str("impasse");
-            let v = self.syms.str(kind.symbol());
+            let a = n.impasse;
+            let v = n.impasse_value(kind);
             wmes.push(self.wm_add(s, a, v, false));
-            let a = self.syms.str("choices");
-            let v = self.syms.str(match kind {
-                ImpasseKind::Tie | ImpasseKind::Conflict => "multiple",
-                _ => "none",
-            });
+            let a = n.choices;
+            let v = match kind {
+                ImpasseKind::Tie | ImpasseKind::Conflict => n.multiple,
+                _ => n.none,
+            };
             wmes.push(self.wm_add(s, a, v, false));
-            let a = self.syms.str("quiescence");
-            let t = self.syms.str("t");
+            let a = n.quiescence;
+            let t = n.t;
             wmes.push(self.wm_add(s, a, t, false));
         }
         let slot = self.slot_for(s, self.known.operator);
@@ -108,7 +109,7 @@ impl Agent {
         for w in std::mem::take(&mut self.goals[g].counts) {
             self.wm_remove(w);
         }
-        let item = self.syms.str("item");
+        let item = self.known.arch.item;
         for v in &values {
             if !keep.iter().any(|(x, _)| x == v) {
                 let w = self.wm_add(s, item, *v, false);
@@ -118,7 +119,7 @@ impl Agent {
         self.goals[g].items = keep;
         let mut counts = Vec::new();
         if !values.is_empty() {
-            let a = self.syms.str("item-count");
+            let a = self.known.arch.item_count;
             counts.push(self.wm_add(s, a, Symbol::Int(values.len() as i64), false));
         }
         let slot = self.goals.get(g.wrapping_sub(1)).map(|sup| sup.slot);
@@ -134,12 +135,12 @@ impl Agent {
                 })
             })
             .collect();
-        let a = self.syms.str("non-numeric");
+        let a = self.known.arch.non_numeric;
         for v in &non_numeric {
             counts.push(self.wm_add(s, a, *v, false));
         }
         if !non_numeric.is_empty() {
-            let a = self.syms.str("non-numeric-count");
+            let a = self.known.arch.non_numeric_count;
             counts.push(self.wm_add(s, a, Symbol::Int(non_numeric.len() as i64), false));
         }
         self.goals[g].counts = counts;

@@ -145,6 +145,11 @@ pub trait Matcher {
     fn describe(&self, _rule: RuleId, _syms: &Symbols) -> Option<String> {
         None
     }
+    /// The matcher's size and activity so far (the RETE: its nodes, memories and the
+    /// right and left activations), for `print --internal`; `None` when it keeps none.
+    fn network_stats(&self) -> Option<String> {
+        None
+    }
 }
 
 /// The bindings of an instantiation: each variable bound by a top-level positive pattern

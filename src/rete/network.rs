@@ -359,6 +359,10 @@ impl Matcher for Rete {
         Some(Rete::describe(self, rule, syms))
     }
 
+    fn network_stats(&self) -> Option<String> {
+        Some(self.stats().to_string())
+    }
+
     fn match_set(&self, rule: RuleId) -> Vec<Token> {
         let Some(Some(p)) = self.prods.get(rule.0 as usize) else {
             return Vec::new();
