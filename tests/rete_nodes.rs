@@ -570,3 +570,38 @@ fn emptied_buckets_are_reused_then_swept() {
 fn content(cs: &[MatchChange]) -> Vec<(bool, RuleId, &Token)> {
     cs.iter().map(|c| c.content()).collect()
 }
+
+/// Left unlinking: below `(state <s> ^operator <o>)`, a rule per operator name. Selecting
+/// an operator makes a token only at the rules whose name is proposed (their alpha
+/// memories hold a WME); a name proposed later fills its rule from the selected operators
+/// at once, and one that goes away drops its tokens, with the matches right throughout.
+#[test]
+fn joins_below_a_first_pattern_hold_tokens_only_while_their_memory_has_wmes() {
+    let mut w = World::new();
+    let rules: Vec<RuleId> = (0..10)
+        .map(|k| w.rule(&format!("state & <s> ^operator <o>; <o> ^name n{k}")))
+        .collect();
+    w.add("O1", "name", "n3");
+    w.changes();
+    let before = w.rete.stats().counters.left_activations;
+    let op = w.add("S1", "operator", "O1");
+    w.changes();
+    // The operator's token reaches the n3 rule's join and its production, not the other
+    // nine joins.
+    assert_eq!(w.rete.stats().counters.left_activations - before, 2);
+    assert_eq!(w.matches(rules[3]).len(), 1);
+    // n5 is proposed for O1 while O1 is selected: its join is filled from above.
+    let n5 = w.add("O1", "name", "n5");
+    assert_eq!(w.changes().len(), 1);
+    assert_eq!(w.matches(rules[5]), vec![vec![op, n5]]);
+    assert_eq!(w.rete.stats().counters.left_relinks, 2);
+    // It goes away again: the match with it, and its join keeps no token.
+    w.remove(n5);
+    assert_eq!(w.changes().len(), 1);
+    assert!(w.matches(rules[5]).is_empty());
+    let live = w.rete.stats().tokens;
+    w.remove(op);
+    w.changes();
+    assert!(w.rete.stats().tokens < live);
+    assert!(rules.iter().all(|&r| w.matches(r).is_empty()));
+}

@@ -164,6 +164,9 @@ pub(crate) struct Amem {
     /// [`AlphaNet::hash_at`] (a few WMEs are cheaper to pass over than to file by key);
     /// until then a lookup gets the plain list, to be filtered by key.
     pub hashed: bool,
+    /// The joins below a first-pattern join that read it and are left-unlinked while it
+    /// is empty (see [`crate::rete::beta::Node::left_unlinked`]).
+    pub waiting: Vec<u32>,
 }
 
 /// One index of an alpha memory: its WMEs bucketed by the fields in `mask`.
@@ -229,6 +232,9 @@ pub(crate) struct AlphaNet {
     by_spec: FxMap<AmemSpec, u32>,
     /// A memory's hashed indexes are filled once it holds more WMEs than this.
     pub hash_at: u32,
+    /// The memories with left-unlinking nodes whose WME count went from 0 to 1 or from 1
+    /// to 0 in the current call (see [`Amem::waiting`]); the network takes them.
+    pub flipped: Vec<u32>,
 }
 
 impl AlphaNet {
@@ -282,7 +288,11 @@ impl AlphaNet {
             let index = self.entries[e].index;
             if self.indexes[index].mask == 0 {
                 let a = self.indexes[index].amem;
-                self.amems[a].count -= 1;
+                let m = &mut self.amems[a];
+                m.count -= 1;
+                if m.count == 0 && !m.waiting.is_empty() {
+                    self.flipped.push(a);
+                }
                 out.push(a);
             }
             self.unlink_entry(e, wme, true);
@@ -304,6 +314,9 @@ impl AlphaNet {
     fn insert(&mut self, a: u32, w: WmeId, wme: &Wme, wm: &WorkingMemory) {
         let m = &mut self.amems[a];
         m.count += 1;
+        if m.count == 1 && !m.waiting.is_empty() {
+            self.flipped.push(a);
+        }
         if !m.hashed && m.count > self.hash_at {
             self.hash_memory(a, wm);
         }
@@ -442,6 +455,7 @@ impl AlphaNet {
             succ: NONE,
             refs: 1,
             hashed: false,
+            waiting: Vec::new(),
         });
         let all = self.buckets.alloc(ABucket { head: NONE, len: 0 });
         let ix = self.indexes.alloc(AIndex {

@@ -132,7 +132,8 @@ pub(crate) struct Node {
     pub kind: Kind,
     /// Its parent (`NONE` at the top).
     pub parent: u32,
-    /// Nodes it passes tokens to (for a conjunctive negation: not its subnetwork).
+    /// Nodes it passes tokens to (for a conjunctive negation: not its subnetwork); a
+    /// left-unlinked child's entry carries [`super::network::UNLINKED_CHILD`].
     pub children: Vec<u32>,
     /// Number of ancestors of its tokens.
     pub depth: u16,
@@ -156,6 +157,13 @@ pub(crate) struct Node {
     pub made: u64,
     /// Whether it is inside a conjunctive negation's subnetwork.
     pub in_subnetwork: bool,
+    /// Left unlinking, for the joins right below a first-pattern join (outside
+    /// subnetworks): while the node's alpha memory is empty it keeps no tokens and its
+    /// parent passes it none, and it is filled from its parent when the memory gets its
+    /// first WME. `(state <s> ^operator <o>)` has a child per rule that tests an
+    /// operator's name, and most names are not proposed at any moment: without this every
+    /// selected operator makes a token at each of them.
+    pub left_unlinked: bool,
 }
 
 impl Node {

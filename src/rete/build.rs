@@ -95,7 +95,8 @@ impl Rete {
         let first = b.first_new;
         match self.nodes[first].parent {
             NONE => self.activate(first, NONE, NONE, cx),
-            parent => self.feed(parent, first, cx),
+            _ if self.nodes[first].left_unlinked => {}
+            parent => self.feed(parent, first, None, cx),
         }
         let (nodes, steps) = (b.nodes, b.steps);
         self.prods.push(Some(Prod {
@@ -280,6 +281,17 @@ impl Rete {
         };
         let n = self.new_node(b, kind, parent, depth, !entry);
         self.nodes[n].in_subnetwork = nest > 0;
+        if !negated
+            && nest == 0
+            && parent != NONE
+            && self.nodes[parent].depth == 0
+            && matches!(self.nodes[parent].kind, Kind::Join(_))
+        {
+            self.alpha.amems[amem].waiting.push(n);
+            if self.alpha.amems[amem].count == 0 {
+                self.set_left_unlinked(n, true);
+            }
+        }
         if shareable {
             self.share.insert(key, n);
         }
@@ -323,6 +335,7 @@ impl Rete {
             refs: 1,
             made: 0,
             in_subnetwork: false,
+            left_unlinked: false,
         });
         if child && parent != NONE {
             self.nodes[parent].children.push(n);

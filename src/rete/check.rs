@@ -7,7 +7,7 @@
 use super::Ctx;
 use super::alpha::{fields, has_key, masked};
 use super::beta::Kind;
-use super::network::Rete;
+use super::network::{Rete, UNLINKED_CHILD};
 use super::store::NONE;
 use super::token::DYING;
 use crate::wm::WmeId;
@@ -17,6 +17,7 @@ impl Rete {
     /// broken. Costly (it recomputes every memory's summary): for tests and debugging.
     pub fn check_invariants(&self, ctx: &Ctx) -> Result<(), String> {
         self.check_alpha(ctx)?;
+        self.check_left_unlinking()?;
         for (n, node) in self.nodes.iter() {
             let toks = self.memory(n);
             if toks.len() != node.count as usize {
@@ -36,6 +37,47 @@ impl Rete {
                 self.check_token(n, t, ctx)?;
             }
             self.check_memory_form(n, &toks, ctx)?;
+        }
+        Ok(())
+    }
+
+    /// A node that may left-unlink (listed on its alpha memory) is left-unlinked exactly
+    /// while that memory is empty, then holds no tokens and is marked in its parent's
+    /// list of children; no other node is ever left-unlinked.
+    fn check_left_unlinking(&self) -> Result<(), String> {
+        let mut waiting = std::collections::HashSet::new();
+        for (a, amem) in self.alpha.amems.iter() {
+            for &n in &amem.waiting {
+                waiting.insert(n);
+                let node = &self.nodes[n];
+                if node.left_unlinked != (amem.count == 0) {
+                    return Err(format!(
+                        "node {n}: left-unlinked {} with {} WMEs in alpha memory {a}",
+                        node.left_unlinked, amem.count
+                    ));
+                }
+                if node.left_unlinked && node.count > 0 {
+                    return Err(format!(
+                        "node {n}: left-unlinked with {} tokens",
+                        node.count
+                    ));
+                }
+                let flagged = self.nodes[node.parent]
+                    .children
+                    .iter()
+                    .find(|&&c| c & !UNLINKED_CHILD == n)
+                    .map(|&c| c & UNLINKED_CHILD != 0);
+                if flagged != Some(node.left_unlinked) {
+                    return Err(format!("node {n}: its parent's list says {flagged:?}"));
+                }
+            }
+        }
+        for (n, node) in self.nodes.iter() {
+            if node.left_unlinked && !waiting.contains(&n) {
+                return Err(format!(
+                    "node {n}: left-unlinked but on no alpha memory's list"
+                ));
+            }
         }
         Ok(())
     }

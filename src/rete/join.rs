@@ -101,8 +101,13 @@ impl Rete {
     }
 
     /// Pass every token `parent` would emit to the new node `child` alone (a node added
-    /// below an existing one gets the matches from above).
-    pub(crate) fn feed(&mut self, parent: u32, child: u32, cx: &Ctx) {
+    /// below an existing one gets the matches from above; a left-unlinked node gets
+    /// them when its alpha memory is no longer empty). When relinking, `fresh` is the
+    /// WME being added: the parent's own right activation by it follows and passes its
+    /// joins on, so they are left to that; and WMEs announced for removal are passed
+    /// over, as in [`Rete::join_left`].
+    pub(crate) fn feed(&mut self, parent: u32, child: u32, fresh: Option<u32>, cx: &Ctx) {
+        let skip_doomed = fresh.is_some();
         let is_join = matches!(self.nodes[parent].kind, Kind::Join(_));
         let passes = matches!(self.nodes[parent].kind, Kind::Neg(_) | Kind::Ncc { .. });
         for t in self.memory(parent) {
@@ -115,9 +120,11 @@ impl Rete {
                 while e != NONE {
                     let next = self.alpha.entries[e].next;
                     let w = self.alpha.entries[e].wme;
-                    let f = fields(cx.wm.wme(WmeId(w)));
-                    if has_key(&f, filter, &key) && self.join_tests(parent, t, &f, cx) {
-                        self.activate(child, t, w, cx);
+                    if !(skip_doomed && self.doomed[w as usize]) && Some(w) != fresh {
+                        let f = fields(cx.wm.wme(WmeId(w)));
+                        if has_key(&f, filter, &key) && self.join_tests(parent, t, &f, cx) {
+                            self.activate(child, t, w, cx);
+                        }
                     }
                     e = next;
                 }

@@ -66,6 +66,10 @@ pub(crate) struct Prod {
     pub steps: Vec<super::build::Step>,
 }
 
+/// The mark on a left-unlinked node's entry in its parent's list of children (so that
+/// passing a token to the children reads nothing more than the list).
+pub(crate) const UNLINKED_CHILD: u32 = 1 << 31;
+
 /// The RETE matcher (Doorenbos's network with hashed memories on every equality join,
 /// right unlinking, node sharing and cost-based join order). See the module docs.
 pub struct Rete {
@@ -211,8 +215,56 @@ impl Rete {
         let n = self.nodes[node].children.len();
         for i in 0..n {
             let c = self.nodes[node].children[i];
-            self.activate(c, t, wme, cx);
+            if c & UNLINKED_CHILD == 0 {
+                self.activate(c, t, wme, cx);
+            }
         }
+    }
+
+    /// Mark `n` (a child of a first-pattern join) left-unlinked or not, on the node and in
+    /// its parent's list of children.
+    pub(crate) fn set_left_unlinked(&mut self, n: u32, unlinked: bool) {
+        self.nodes[n].left_unlinked = unlinked;
+        let parent = self.nodes[n].parent;
+        if let Some(c) = self.nodes[parent]
+            .children
+            .iter_mut()
+            .find(|c| **c & !UNLINKED_CHILD == n)
+        {
+            *c = if unlinked { n | UNLINKED_CHILD } else { n };
+        }
+    }
+
+    /// Alpha memory `a` got its first WME, `w`: fill the nodes left-unlinked on it from
+    /// their parents (the new tokens are of this call, so the right activation by `w` that
+    /// follows passes over them; a parent's match with `w` itself comes with the parent's
+    /// right activation).
+    fn relink_left(&mut self, a: u32, w: u32, cx: &Ctx) {
+        let waiting = std::mem::take(&mut self.alpha.amems[a].waiting);
+        for &n in &waiting {
+            if self.nodes[n].left_unlinked {
+                self.set_left_unlinked(n, false);
+                self.counters.left_relinks += 1;
+                let parent = self.nodes[n].parent;
+                self.feed(parent, n, Some(w), cx);
+            }
+        }
+        self.alpha.amems[a].waiting = waiting;
+    }
+
+    /// Alpha memory `a` lost its last WME: the nodes that may left-unlink on it drop their
+    /// tokens (none has a child: every match through them used one of its WMEs).
+    fn unlink_left(&mut self, a: u32, cx: &Ctx) {
+        let waiting = std::mem::take(&mut self.alpha.amems[a].waiting);
+        for &n in &waiting {
+            if !self.nodes[n].left_unlinked {
+                for t in self.memory(n) {
+                    self.delete_subtree(t, cx);
+                }
+                self.set_left_unlinked(n, true);
+            }
+        }
+        self.alpha.amems[a].waiting = waiting;
     }
 
     /// The WMEs the network holds, with their contents.
@@ -244,6 +296,14 @@ impl Rete {
         let mut succ = std::mem::take(&mut self.scratch_succ);
         amems.clear();
         self.alpha.add_wme(w, &wme, cx.syms, cx.wm, &mut amems);
+        if !self.alpha.flipped.is_empty() {
+            let flipped = std::mem::take(&mut self.alpha.flipped);
+            for &a in &flipped {
+                self.relink_left(a, w.0, cx);
+            }
+            self.alpha.flipped = flipped;
+            self.alpha.flipped.clear();
+        }
         let f = fields(&wme);
         for &a in &amems {
             self.successors(a, &mut succ);
@@ -275,6 +335,14 @@ impl Rete {
         while self.toks.by_wme[i] != NONE {
             let t = self.toks.by_wme[i];
             self.delete_subtree(t, cx);
+        }
+        if !self.alpha.flipped.is_empty() {
+            let flipped = std::mem::take(&mut self.alpha.flipped);
+            for &a in &flipped {
+                self.unlink_left(a, cx);
+            }
+            self.alpha.flipped = flipped;
+            self.alpha.flipped.clear();
         }
         let f = fields(&wme);
         for &a in &amems {

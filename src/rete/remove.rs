@@ -68,7 +68,8 @@ impl Rete {
         let parent = self.nodes[node].parent;
         if parent != NONE {
             let p = &mut self.nodes[parent];
-            p.children.retain(|&c| c != node);
+            p.children
+                .retain(|&c| c & !super::network::UNLINKED_CHILD != node);
         }
         if self.nodes[node].linked {
             self.unlink(node);
@@ -85,6 +86,7 @@ impl Rete {
         }
         let n = self.nodes.free(node).expect("live node");
         if let Some(s) = n.spec() {
+            self.alpha.amems[s.amem].waiting.retain(|&x| x != node);
             self.alpha.release_index(s.index, cx.wm);
             self.alpha.release(s.amem, cx.wm);
         }

@@ -19,6 +19,8 @@ pub struct Counters {
     pub tokens_deleted: u64,
     /// Nodes relinked to their alpha memory (right unlinking undone).
     pub relinks: u64,
+    /// Left-unlinked nodes filled from their parents (their alpha memory got a WME).
+    pub left_relinks: u64,
 }
 
 /// A snapshot of the network's size.
@@ -103,11 +105,13 @@ impl fmt::Display for Stats {
         )?;
         write!(
             f,
-            "{} right activations, {} left activations, {} tokens deleted, {} relinks",
+            "{} right activations, {} left activations, {} tokens deleted, {} relinks, \
+             {} left relinks",
             self.counters.right_activations,
             self.counters.left_activations,
             self.counters.tokens_deleted,
-            self.counters.relinks
+            self.counters.relinks,
+            self.counters.left_relinks
         )
     }
 }
