@@ -343,6 +343,8 @@ pub struct Agent {
     sync_scratch: (Vec<Symbol>, Vec<(Symbol, WmeId)>),
     /// The bindings of the instantiation being fired (kept for the next firing).
     bind_scratch: Vec<Option<Symbol>>,
+    /// The argument values of the RHS function being called (scratch).
+    call_args: Vec<Symbol>,
     /// Per WME (by arena index): in the add buffer (1), the remove buffer (2) or neither
     /// (0), so that buffering stays constant-time when a phase changes thousands of WMEs.
     pub(super) buffered: Vec<u8>,
@@ -437,6 +439,7 @@ impl Agent {
             spare_buffers: Default::default(),
             sync_scratch: Default::default(),
             bind_scratch: Vec::new(),
+            call_args: Vec::new(),
             buffered: Vec::new(),
             highest_changed: None,
             settings: Settings::default(),
@@ -1128,7 +1131,10 @@ impl Agent {
         level: u32,
         out: &mut String,
     ) -> Result<Option<Symbol>, String> {
-        let mut vals = Vec::with_capacity(args.len());
+        // The argument list is scratch storage kept between calls (a nested call takes
+        // an empty one and leaves its own behind).
+        let mut vals = std::mem::take(&mut self.call_args);
+        vals.clear();
         for a in args {
             match self.eval(a, b, letters, level, out)? {
                 Some(s) => vals.push(s),
@@ -1144,7 +1150,9 @@ impl Agent {
             gensym: &mut self.gensym,
             decisions,
         };
-        rhs::call(name, &vals, &mut cx)
+        let r = rhs::call(name, &vals, &mut cx);
+        self.call_args = vals;
+        r
     }
 
     /// The key of the instantiation a match becomes: its `MatchId`, doubled (the matcher

@@ -59,17 +59,17 @@ fn arith(name: &str, args: &[Symbol]) -> Result<Symbol, String> {
         return Err(format!("({name}) needs numbers"));
     }
     if all_int && name != "/" {
-        let ints: Vec<i64> = args
+        // Every argument is an integer: fold them as they are (no copy).
+        let mut ints = args
             .iter()
-            .map(|a| if let Symbol::Int(i) = a { *i } else { 0 })
-            .collect();
+            .map(|a| if let Symbol::Int(i) = a { *i } else { 0 });
         let r = match name {
-            "+" => ints.iter().fold(0i64, |a, b| a.wrapping_add(*b)),
-            "*" => ints.iter().fold(1i64, |a, b| a.wrapping_mul(*b)),
-            "-" => match ints.as_slice() {
-                [] => return Err("(-) needs an argument".into()),
-                [x] => -x,
-                [x, rest @ ..] => rest.iter().fold(*x, |a, b| a.wrapping_sub(*b)),
+            "+" => ints.fold(0i64, |a, b| a.wrapping_add(b)),
+            "*" => ints.fold(1i64, |a, b| a.wrapping_mul(b)),
+            "-" => match (ints.next(), args.len()) {
+                (None, _) => return Err("(-) needs an argument".into()),
+                (Some(x), 1) => x.wrapping_neg(),
+                (Some(x), _) => ints.fold(x, |a, b| a.wrapping_sub(b)),
             },
             _ => unreachable!(),
         };
@@ -298,6 +298,43 @@ mod tests {
             decisions: 1,
         };
         f(&mut cx)
+    }
+
+    /// `+ - *` on integers fold with wrapping arithmetic (any argument count); a float
+    /// anywhere, or `/`, gives a float; `-` of one argument negates, of none is an error.
+    #[test]
+    fn arithmetic_folds_its_arguments() {
+        use rand::Rng;
+        let ints = |xs: &[i64]| xs.iter().map(|&x| Symbol::Int(x)).collect::<Vec<_>>();
+        with_cx(|cx| {
+            let mut rng = ChaCha8Rng::seed_from_u64(7);
+            for _ in 0..500 {
+                let n = rng.random_range(1..5);
+                let xs: Vec<i64> = (0..n)
+                    .map(|_| match rng.random_range(0..4) {
+                        0 => i64::MIN,
+                        1 => i64::MAX,
+                        _ => rng.random_range(-1000..1000),
+                    })
+                    .collect();
+                let a = ints(&xs);
+                let sum = xs.iter().fold(0i64, |s, x| s.wrapping_add(*x));
+                let prod = xs.iter().fold(1i64, |s, x| s.wrapping_mul(*x));
+                let diff = if n == 1 {
+                    xs[0].wrapping_neg()
+                } else {
+                    xs[1..].iter().fold(xs[0], |s, x| s.wrapping_sub(*x))
+                };
+                assert_eq!(call("+", &a, cx), Ok(Some(Symbol::Int(sum))), "{xs:?}");
+                assert_eq!(call("*", &a, cx), Ok(Some(Symbol::Int(prod))), "{xs:?}");
+                assert_eq!(call("-", &a, cx), Ok(Some(Symbol::Int(diff))), "{xs:?}");
+            }
+            assert_eq!(call("+", &[], cx), Ok(Some(Symbol::Int(0))));
+            assert!(call("-", &[], cx).is_err());
+            let mixed = [Symbol::Int(1), Symbol::float(2.5)];
+            assert_eq!(call("+", &mixed, cx), Ok(Some(Symbol::float(3.5))));
+            assert_eq!(call("/", &ints(&[7, 2]), cx), Ok(Some(Symbol::float(3.5))));
+        });
     }
 
     /// Every function `lang` accepts is implemented here: called with plausible arguments,
