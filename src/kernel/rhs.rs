@@ -304,7 +304,6 @@ mod tests {
     /// anywhere, or `/`, gives a float; `-` of one argument negates, of none is an error.
     #[test]
     fn arithmetic_folds_its_arguments() {
-        use rand::Rng;
         let ints = |xs: &[i64]| xs.iter().map(|&x| Symbol::Int(x)).collect::<Vec<_>>();
         with_cx(|cx| {
             let mut rng = ChaCha8Rng::seed_from_u64(7);
