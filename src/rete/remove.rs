@@ -6,7 +6,7 @@
 //! reported as retracted.
 
 use super::beta::Kind;
-use super::network::Rete;
+use super::network::{Rete, UNLINKED_CHILD};
 use super::store::NONE;
 use super::token::DYING;
 use super::{Ctx, RuleId};
@@ -68,8 +68,7 @@ impl Rete {
         let parent = self.nodes[node].parent;
         if parent != NONE {
             let p = &mut self.nodes[parent];
-            p.children
-                .retain(|&c| c & !super::network::UNLINKED_CHILD != node);
+            p.children.retain(|&c| c & !UNLINKED_CHILD != node);
         }
         if self.nodes[node].linked {
             self.unlink(node);
