@@ -308,6 +308,8 @@ pub struct Agent {
     pub(super) prods: Vec<Option<Box<Production>>>,
     pub(super) by_rule: ByRule,
     pub(super) by_name: FxMap<String, usize>,
+    /// Which attributes the productions keep single-valued (a join-order hint).
+    pub(super) valued: super::valued::AttrValues,
     /// Instantiations by key (see [`Agent::match_key`]; justifications take odd keys).
     pub(super) insts: FxMap<u64, Inst>,
     /// Numbers justifications (their keys are odd: `2n + 1`; see `match_key`).
@@ -443,6 +445,7 @@ impl Agent {
             buffered: Vec::new(),
             highest_changed: None,
             settings: Settings::default(),
+            valued: Default::default(),
             stats: Stats::default(),
             tracer: Tracer::silent(),
             rng: ChaCha8Rng::seed_from_u64(seed),
@@ -594,8 +597,21 @@ impl Agent {
     /// Add (or replace, as Soar does with a duplicate name) a production.
     pub fn add_production(&mut self, p: &ast::Production) -> Result<(), ProductionError> {
         let prod = Production::compile(p, &mut self.syms)?;
+        self.add_compiled(prod);
+        Ok(())
+    }
+
+    /// Add a compiled production (replacing one of the same name).
+    pub(super) fn add_compiled(&mut self, prod: Production) {
         if self.by_name.contains_key(&prod.name) {
             self.excise(&prod.name);
+        }
+        // The join order's hint: what the productions (this one, and those of its file
+        // already looked at by `load`) do with the attributes it tests.
+        self.valued.note(&prod, &self.syms);
+        for a in super::valued::tested_attributes(&prod) {
+            let single = self.valued.is_single(&self.syms, a);
+            self.matcher.set_single_valued(a, single);
         }
         let idx = self.prods.len();
         let rule = prod.lhs.clone();
@@ -605,7 +621,6 @@ impl Agent {
         let id = self.matcher.add_rule(rule, &ctx);
         self.by_rule.insert(id, idx);
         self.take_matches();
-        Ok(())
     }
 
     /// Excise a production: its instantiations retract. Returns whether it existed.

@@ -7,6 +7,7 @@
 
 use super::agent::{Agent, Phase};
 use super::exploration::{NumericMode, Policy};
+use super::production::{Production, ProductionError};
 use crate::lang::directive::{Directive, ExciseTarget, ExplorationPolicy, NumericIndifferentMode};
 use crate::lang::load::{Loaded, LoadedItem};
 use crate::lang::{Diagnostic, ast};
@@ -28,10 +29,26 @@ impl Agent {
     pub fn load(&mut self, loaded: &Loaded) -> (LoadSummary, Vec<Diagnostic>) {
         let mut sum = LoadSummary::default();
         let mut diags = Vec::new();
-        for item in &loaded.items {
-            match item {
-                LoadedItem::Production { production, file } => {
-                    match self.add_production(production) {
+        // Every production is compiled first, and what they all do with attributes noted,
+        // so that the join order of each is planned knowing the productions after it (an
+        // apply rule that replaces a counter comes after the proposal that tests it).
+        let compiled: Vec<Option<Result<Production, ProductionError>>> = loaded
+            .items
+            .iter()
+            .map(|item| match item {
+                LoadedItem::Production { production, .. } => {
+                    Some(Production::compile(production, &mut self.syms))
+                }
+                LoadedItem::Directive { .. } => None,
+            })
+            .collect();
+        for p in compiled.iter().flatten().flatten() {
+            self.valued.note(p, &self.syms);
+        }
+        for (item, prod) in loaded.items.iter().zip(compiled) {
+            match (item, prod) {
+                (LoadedItem::Production { production, file }, Some(prod)) => {
+                    match prod.map(|p| self.add_compiled(p)) {
                         Ok(()) => sum.productions += 1,
                         Err(e) => diags.push(
                             Diagnostic::error("kernel", production.span, e.to_string())
@@ -39,11 +56,15 @@ impl Agent {
                         ),
                     }
                 }
-                LoadedItem::Directive {
-                    directive,
-                    file,
-                    span,
-                } => {
+                (LoadedItem::Production { .. }, None) => {}
+                (
+                    LoadedItem::Directive {
+                        directive,
+                        file,
+                        span,
+                    },
+                    _,
+                ) => {
                     sum.directives += 1;
                     if let Err(m) = self.apply_directive(directive, &mut sum.echoed) {
                         diags.push(Diagnostic::error("kernel", *span, m).in_file(*file));

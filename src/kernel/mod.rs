@@ -21,6 +21,7 @@ pub mod prefs;
 pub mod production;
 mod results;
 pub mod rhs;
+mod valued;
 
 pub use agent::{Agent, Known, Phase, Settings, Stats, StopReason};
 pub use exploration::{Exploration, NumericMode, Policy};

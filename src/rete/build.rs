@@ -71,7 +71,12 @@ impl Rete {
     pub(crate) fn build(&mut self, rule: Rule, cx: &Ctx) -> RuleId {
         let id = RuleId(self.prods.len() as u32);
         let mut b = Builder {
-            hints: Hints::for_rule(&rule, &self.multi, cx.syms.find_str("operator")),
+            hints: Hints::for_rule(
+                &rule,
+                &self.multi,
+                &self.single,
+                cx.syms.find_str("operator"),
+            ),
             var_loc: vec![None; rule.nvars as usize],
             nodes: Vec::new(),
             steps: Vec::new(),

@@ -140,6 +140,9 @@ pub trait Matcher {
     /// A hint from `multi-attributes attr n`: objects have about `n` values of `attr`
     /// (the RETE orders joins by it; others ignore it). Give it before adding the rules.
     fn set_multi_attribute(&mut self, _attr: Symbol, _n: u32) {}
+    /// A hint from the productions' actions: they keep `attr` single-valued (or no longer
+    /// do). Only the join order may change with it. Give it before adding the rules.
+    fn set_single_valued(&mut self, _attr: Symbol, _single: bool) {}
     /// How the matcher holds a rule, for `print --internal` (the RETE: its join order and
     /// nodes); `None` when the matcher has nothing to show.
     fn describe(&self, _rule: RuleId, _syms: &Symbols) -> Option<String> {

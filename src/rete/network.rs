@@ -107,6 +107,8 @@ pub struct Rete {
     pub(crate) hash_at: u32,
     /// Declared number of values per attribute (`multi-attributes`), for join ordering.
     pub(crate) multi: FxMap<crate::wm::Symbol, u32>,
+    /// Attributes the productions keep single-valued, for join ordering.
+    pub(crate) single: super::store::FxSet<crate::wm::Symbol>,
     scratch_amems: Vec<u32>,
     scratch_succ: Vec<u32>,
     /// The walk over a doomed WME's tokens ([`Matcher::will_remove`]).
@@ -146,6 +148,7 @@ impl Rete {
             canonical: true,
             hash_at: DEFAULT_HASH_AT,
             multi: FxMap::default(),
+            single: Default::default(),
             scratch_amems: Vec::new(),
             scratch_succ: Vec::new(),
             scratch_tokens: Vec::new(),
@@ -179,6 +182,17 @@ impl Rete {
     /// of `n` (undeclared attributes count as a few).
     pub fn set_multi_attribute(&mut self, attr: crate::wm::Symbol, n: u32) {
         self.multi.insert(attr, n);
+    }
+
+    /// Say whether the productions keep `attr` single-valued: the join order of
+    /// productions added afterwards treats following it from a known object as a fan-out
+    /// of one (a declared `multi-attributes` count still wins).
+    pub fn set_single_valued(&mut self, attr: crate::wm::Symbol, single: bool) {
+        if single {
+            self.single.insert(attr);
+        } else {
+            self.single.remove(&attr);
+        }
     }
 
     /// Start a call: a new epoch for the tokens it makes.
@@ -421,6 +435,10 @@ impl Matcher for Rete {
 
     fn set_multi_attribute(&mut self, attr: crate::wm::Symbol, n: u32) {
         Rete::set_multi_attribute(self, attr, n);
+    }
+
+    fn set_single_valued(&mut self, attr: crate::wm::Symbol, single: bool) {
+        Rete::set_single_valued(self, attr, single);
     }
 
     fn describe(&self, rule: RuleId, syms: &crate::wm::Symbols) -> Option<String> {

@@ -13,7 +13,7 @@
 //! shares with the enclosing conditions is bound.
 
 use super::cond::{Cond, Operand, Pattern, Rel, Rule, Test, Var};
-use super::store::FxMap;
+use super::store::{FxMap, FxSet};
 use crate::wm::Symbol;
 
 /// What the planner knows beyond a level's conditions: which variables hold identifiers
@@ -32,6 +32,10 @@ pub(crate) struct Hints {
     pub op_vars: Vec<bool>,
     /// The `operator` attribute, when the symbol table has it.
     pub operator: Option<Symbol>,
+    /// Attributes the productions keep single-valued (every action that makes one makes
+    /// a single value on a new object, or replaces the value it removes; see
+    /// `kernel::valued`): following one from a known object fans out to one value.
+    pub single: FxSet<Symbol>,
 }
 
 impl Hints {
@@ -39,6 +43,7 @@ impl Hints {
     pub(crate) fn for_rule(
         rule: &Rule,
         multi: &FxMap<Symbol, u32>,
+        single: &FxSet<Symbol>,
         operator: Option<Symbol>,
     ) -> Hints {
         fn walk(cs: &[Cond], ids: &mut [bool]) {
@@ -80,6 +85,7 @@ impl Hints {
             multi: multi.clone(),
             op_vars,
             operator,
+            single: single.clone(),
         }
     }
 }
@@ -145,9 +151,14 @@ pub(crate) fn cost(p: &Pattern, bound: &[bool], hints: &Hints) -> f64 {
             || hints
                 .operator
                 .is_some_and(|op| p.attr == [Test::Eq(Operand::Const(op))]));
+    // An attribute the productions keep single-valued (not declared otherwise).
+    let inferred_single = declared.is_none()
+        && p.attr
+            .iter()
+            .any(|t| matches!(t, Test::Eq(Operand::Const(a)) if hints.single.contains(a)));
     let mut c = match (known(id), known(attr), known(value)) {
         (true, true, true) => 0.9,
-        (true, true, false) if single => 1.0,
+        (true, true, false) if single || (inferred_single && !p.acceptable) => 1.0,
         (true, true, false) if declared.is_some() => declared.unwrap_or(1).max(1) as f64,
         // Acceptable preferences: a state has one per proposed operator, often many.
         (true, true, false) if p.acceptable => 10.0,
@@ -411,7 +422,7 @@ mod tests {
             nvars: 8,
             var_names: vec![],
         };
-        Hints::for_rule(&rule, &FxMap::default(), operator)
+        Hints::for_rule(&rule, &FxMap::default(), &Default::default(), operator)
     }
 
     #[test]
@@ -664,12 +675,44 @@ mod tests {
         let order = plan(
             &conds,
             &[false; 8],
-            &Hints::for_rule(&rule, &multi, Some(operator)),
+            &Hints::for_rule(&rule, &multi, &Default::default(), Some(operator)),
         );
         assert_eq!(order.last(), Some(&1), "{order:?}");
         // Without knowing the operator attribute, the declared fan-outs decide.
-        let order = plan(&conds, &[false; 8], &Hints::for_rule(&rule, &multi, None));
+        let order = plan(
+            &conds,
+            &[false; 8],
+            &Hints::for_rule(&rule, &multi, &Default::default(), None),
+        );
         assert_ne!(order.last(), Some(&1), "{order:?}");
+    }
+
+    #[test]
+    fn a_single_valued_attribute_joins_before_the_matches_multiply() {
+        let mut syms = Symbols::new();
+        let (seating, id, name2, name) = (
+            syms.str("seating"),
+            syms.str("id"),
+            syms.str("name2"),
+            syms.str("name"),
+        );
+        // (state <s> ^seating <st>) (<st> ^name2 <n>) (<g> ^name <n>) (<st> ^id <i>): with
+        // `^id` a few values per seating it is followed last, after the guests are found;
+        // known single-valued, it is joined as soon as the seating is found.
+        let conds = vec![
+            Cond::Pos(pat(state(0), c(seating), v(1))),
+            Cond::Pos(pat(v(1), c(name2), v(2))),
+            Cond::Pos(pat(v(3), c(name), v(2))),
+            Cond::Pos(pat(v(1), c(id), v(4))),
+        ];
+        let bound = [false; 8];
+        let mut h = hints(&conds);
+        assert_eq!(plan(&conds, &bound, &h), vec![0, 1, 2, 3]);
+        h.single.insert(id);
+        assert_eq!(plan(&conds, &bound, &h), vec![0, 3, 1, 2]);
+        // A declared count still wins over the hint.
+        h.multi.insert(id, 4);
+        assert_eq!(plan(&conds, &bound, &h), vec![0, 1, 2, 3]);
     }
 
     #[test]

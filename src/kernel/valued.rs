@@ -1,0 +1,255 @@
+//! Which attributes the productions keep single-valued: a hint for the matcher's join
+//! order, read off the productions' actions.
+//!
+//! The RETE cannot know how many values an attribute has per object, so its planner takes
+//! following an attribute from a known object for a fan-out of a few (Soar's
+//! `multi-attributes` declares more). Yet most attributes of real agents hold one value —
+//! a seating's `^id`, a counter's `^c`, a hold's `^on` — and a planner that thinks each a
+//! fan-out of several leaves them to the end of a chain, where partial matches are most
+//! numerous (Manners' `find-seating` built three levels of 826,000 tokens each for them,
+//! where one level after the seating is bound holds 8,000). The actions say more: an
+//! attribute that every action makes only as one value on an identifier the action itself
+//! creates, or as the replacement of a value the same action removes, starts single-valued
+//! and stays so through the productions.
+//!
+//! What the productions do not make is not seen: the architecture's own WMEs (`^item`,
+//! `^superstate`, ... — those attributes are never taken as single) and what an
+//! environment puts on the input link. So the result only ever orders joins; a wrong guess
+//! costs partial matches, never matches.
+
+use super::production::{Action, PrefType, Production, RhsValue};
+use crate::rete::cond::{Cond, Operand, Test};
+use crate::rete::store::FxMap;
+use crate::wm::{Symbol, Symbols};
+use std::borrow::Cow;
+
+/// Attributes the architecture makes (several values per object for some of them), never
+/// taken as single-valued whatever the productions do.
+const ARCHITECTURE: &[&str] = &[
+    "superstate",
+    "type",
+    "impasse",
+    "attribute",
+    "choices",
+    "item",
+    "item-count",
+    "non-numeric",
+    "non-numeric-count",
+    "quiescence",
+    "reward-link",
+    "smem",
+    "epmem",
+    "io",
+    "input-link",
+    "output-link",
+    "operator",
+];
+
+/// What the productions seen so far do with each attribute, by the attribute's text (so
+/// that a look at productions not yet loaded interns nothing in the agent's symbols).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct AttrValues {
+    /// Per attribute made by some action: whether every such action keeps it single-valued.
+    made: FxMap<String, bool>,
+    /// Some action makes an attribute given by a variable or a function: any attribute may
+    /// get several values, and nothing is taken as single-valued.
+    any: bool,
+}
+
+impl AttrValues {
+    /// Note the actions of `p` (compiled against `syms`). Noting a production twice changes
+    /// nothing.
+    pub(crate) fn note(&mut self, p: &Production, syms: &Symbols) {
+        // Per (identifier variable, attribute): values made, values removed.
+        let mut per: Vec<(u16, Symbol, u32, u32)> = Vec::new();
+        for a in &p.actions {
+            let Action::Make { id, attr, pref, .. } = a else {
+                continue;
+            };
+            let adds = *pref == PrefType::Acceptable;
+            let removes = *pref == PrefType::Reject;
+            if !adds && !removes {
+                continue;
+            }
+            let RhsValue::Const(attr) = attr else {
+                if adds {
+                    self.any = true;
+                }
+                continue;
+            };
+            match id {
+                RhsValue::Var(v) => match per.iter_mut().find(|e| e.0 == *v && e.1 == *attr) {
+                    Some(e) => {
+                        e.2 += u32::from(adds);
+                        e.3 += u32::from(removes);
+                    }
+                    None => per.push((*v, *attr, u32::from(adds), u32::from(removes))),
+                },
+                // A value made on an identifier computed by a function: anything goes.
+                _ if adds => self.set(syms, *attr, false),
+                _ => {}
+            }
+        }
+        let lhs_vars = p.lhs.nvars;
+        for (v, attr, adds, removes) in per {
+            if adds == 0 {
+                continue;
+            }
+            // An identifier the right-hand side creates is new at every firing.
+            let new_object = v >= lhs_vars;
+            self.set(syms, attr, adds == 1 && (new_object || removes > 0));
+        }
+    }
+
+    /// Record one action's verdict on `attr`: single-valued only while every one says so.
+    fn set(&mut self, syms: &Symbols, attr: Symbol, single: bool) {
+        let key = text(syms, attr);
+        match self.made.get_mut(key.as_ref()) {
+            Some(e) => *e = *e && single,
+            None => {
+                self.made.insert(key.into_owned(), single);
+            }
+        }
+    }
+
+    /// Whether the productions noted keep `attr` single-valued.
+    pub(crate) fn is_single(&self, syms: &Symbols, attr: Symbol) -> bool {
+        let key = text(syms, attr);
+        !self.any
+            && !ARCHITECTURE.contains(&key.as_ref())
+            && self.made.get(key.as_ref()) == Some(&true)
+    }
+}
+
+/// An attribute's text, the key it is known by here.
+fn text(syms: &Symbols, attr: Symbol) -> Cow<'_, str> {
+    match attr {
+        Symbol::Str(i) => Cow::Borrowed(syms.text(i)),
+        _ => Cow::Owned(syms.to_text(attr)),
+    }
+}
+
+/// The constant attributes `p`'s conditions test, at any depth, each once.
+pub(crate) fn tested_attributes(p: &Production) -> Vec<Symbol> {
+    fn walk(cs: &[Cond], out: &mut Vec<Symbol>) {
+        for c in cs {
+            match c {
+                Cond::Pos(p) | Cond::Neg(p) => {
+                    for t in &p.attr {
+                        if let Test::Eq(Operand::Const(a)) = t
+                            && !out.contains(a)
+                        {
+                            out.push(*a);
+                        }
+                    }
+                }
+                Cond::Ncc(cs) => walk(cs, out),
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(&p.lhs.conds, &mut out);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn values_of(src: &str) -> (AttrValues, Symbols) {
+        let loaded = crate::lang::load::load_str("<t>", src, &Default::default());
+        assert!(!loaded.has_errors(), "{:?}", loaded.diagnostics);
+        let mut syms = Symbols::new();
+        let mut v = AttrValues::default();
+        for item in &loaded.items {
+            if let crate::lang::load::LoadedItem::Production { production, .. } = item {
+                let p = Production::compile(production, &mut syms).expect("compiles");
+                v.note(&p, &syms);
+            }
+        }
+        (v, syms)
+    }
+
+    fn single(v: &AttrValues, syms: &Symbols, attr: &str) -> bool {
+        let mut syms = syms.clone();
+        let a = syms.str(attr);
+        v.is_single(&syms, a)
+    }
+
+    #[test]
+    fn made_on_new_objects_or_replaced_is_single_and_added_to_old_objects_is_not() {
+        let (v, syms) = values_of(
+            "sp {a (state <s> ^operator.name go ^counter <k>) (<k> ^c <c>)
+                 --> (<s> ^seating <st>) (<st> ^id 1 ^tag x ^tag y) (<k> ^c <c> - ^c (+ <c> 1))
+                     (<s> ^note here)}
+             sp {b (state <s> ^seating <st>) --> (<st> ^chosen yes)}",
+        );
+        assert!(single(&v, &syms, "id"), "one value on a new object");
+        assert!(single(&v, &syms, "c"), "a value replacing the one removed");
+        assert!(!single(&v, &syms, "tag"), "two values on one new object");
+        assert!(
+            !single(&v, &syms, "seating"),
+            "added to the state, which exists already"
+        );
+        assert!(
+            !single(&v, &syms, "chosen"),
+            "added to an object the conditions found"
+        );
+        assert!(!single(&v, &syms, "note"));
+        assert!(!single(&v, &syms, "never-made"), "nothing is known of it");
+    }
+
+    #[test]
+    fn one_multi_valued_maker_spoils_an_attribute_and_a_variable_attribute_spoils_all() {
+        let (v, syms) = values_of(
+            "sp {a (state <s> ^superstate nil) --> (<s> ^thing <t>) (<t> ^size 1)}
+             sp {b (state <s> ^thing <t>) --> (<t> ^size 2)}",
+        );
+        assert!(
+            !single(&v, &syms, "size"),
+            "rule b adds a second size to an existing thing"
+        );
+        let (v, syms) = values_of(
+            "sp {a (state <s> ^superstate nil) --> (<s> ^thing <t>) (<t> ^size 1)}
+             sp {b (state <s> ^attr <a>) --> (<s> ^<a> 2)}",
+        );
+        assert!(
+            !single(&v, &syms, "size"),
+            "rule b may make any attribute on any object"
+        );
+    }
+
+    #[test]
+    fn architecture_attributes_are_never_single() {
+        let (v, syms) = values_of(
+            "sp {a (state <s> ^superstate nil) --> (<s> ^thing <t>) (<t> ^item 1 ^type x)}",
+        );
+        assert!(!single(&v, &syms, "item"));
+        assert!(!single(&v, &syms, "type"));
+    }
+
+    #[test]
+    fn load_plans_a_proposal_knowing_the_rules_after_it() {
+        // The proposal tests `^id` before any rule that makes it is loaded; `load` looks at
+        // the whole file first, so `^id` (one per seating, made on new seatings only) is
+        // joined right after the seating, ahead of the guests found by name.
+        let mut agent = crate::kernel::Agent::new(1);
+        let diags = agent.load_text(
+            "sp {propose (state <s> ^seating <st>) (<st> ^name2 <n>) (<g> ^name <n>)
+                          (<st> ^id <i>)
+                 --> (<s> ^operator <o> +) (<o> ^name seat ^id <i>)}
+             sp {apply (state <s> ^operator <o>) (<o> ^name seat)
+                 --> (<s> ^seating <st>) (<st> ^id 1 ^name2 ann)}",
+        );
+        assert!(diags.is_empty(), "{diags:?}");
+        let order = agent
+            .describe("propose")
+            .expect("a RETE describes its rules");
+        let at = |what: &str| {
+            order
+                .find(what)
+                .unwrap_or_else(|| panic!("{what} in {order}"))
+        };
+        assert!(at("^id <i>") < at("^name <n>"), "{order}");
+    }
+}
