@@ -1503,12 +1503,12 @@ impl Agent {
                 return false;
             }
         }
-        let list = &self.slots[s].lists[p.ty.index()];
+        let list = self.slots[s].lists.get(p.ty);
         let pos = list
             .iter()
             .position(|q| self.pref(*q).level >= p.level)
             .unwrap_or(list.len());
-        self.slots[s].lists[p.ty.index()].insert(pos, pid);
+        self.slots[s].lists.get_mut(p.ty).insert(pos, pid);
         if !self.slots[s].context && matches!(p.ty, PrefType::Acceptable | PrefType::Reject) {
             self.slots[s].note_changed_value(p.value);
         }
@@ -1573,7 +1573,7 @@ impl Agent {
         let p = self.pref(pid).clone();
         let s = p.slot as usize;
         debug_assert!(self.slots[s].id == p.id && self.slots[s].attr == p.attr);
-        self.slots[s].lists[p.ty.index()].remove(pid);
+        self.slots[s].lists.get_mut(p.ty).remove(pid);
         if !self.slots[s].context && matches!(p.ty, PrefType::Acceptable | PrefType::Reject) {
             self.slots[s].note_changed_value(p.value);
         }

@@ -349,7 +349,7 @@ impl Agent {
         let slot = &self.slots[s];
         let mut preferences = Vec::new();
         let mut numeric = None;
-        for list in &slot.lists {
+        for list in slot.lists.iter() {
             for p in list {
                 let p = self.pref(*p);
                 if p.value != v {

@@ -134,7 +134,7 @@ impl Agent {
         }
         if let Some(ss) = self.slots_of.get(&id) {
             for &(_, s) in ss {
-                for list in &self.slots[s].lists {
+                for list in self.slots[s].lists.iter() {
                     for p in list {
                         let p = self.pref(*p);
                         if p.value.is_id() {

@@ -83,6 +83,61 @@ impl<'a> IntoIterator for &'a PrefList {
     }
 }
 
+/// A slot's preference lists by type. Acceptable preferences are inline: every slot has
+/// them, and most slots (an operator's `^name`, a seating's `^id`) have nothing else. The
+/// other eleven types sit behind one allocation made when the slot first gets one of
+/// them (kept when the slot is reused). With all twelve inline a slot was 400 bytes, and
+/// Manners 128 spent a tenth of its time waiting for slots to come from memory.
+#[derive(Clone, Debug, Default)]
+pub struct PrefLists {
+    acceptable: PrefList,
+    others: Option<Box<[PrefList; PrefType::COUNT - 1]>>,
+}
+
+impl PrefLists {
+    /// The list of type `t`.
+    #[inline]
+    pub fn get(&self, t: PrefType) -> &PrefList {
+        match (t.index(), &self.others) {
+            (0, _) => &self.acceptable,
+            (i, Some(o)) => &o[i - 1],
+            (_, None) => &NO_PREFS,
+        }
+    }
+
+    /// The list of type `t`, to change.
+    #[inline]
+    pub fn get_mut(&mut self, t: PrefType) -> &mut PrefList {
+        match t.index() {
+            0 => &mut self.acceptable,
+            i => &mut self.others.get_or_insert_with(Default::default)[i - 1],
+        }
+    }
+
+    /// The lists in type order (acceptable first).
+    pub fn iter(&self) -> impl Iterator<Item = &PrefList> {
+        std::iter::once(&self.acceptable).chain(self.others.iter().flat_map(|o| o.iter()))
+    }
+
+    /// Whether no list holds a preference.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.acceptable.is_empty()
+            && self
+                .others
+                .as_ref()
+                .is_none_or(|o| o.iter().all(PrefList::is_empty))
+    }
+
+    /// Empty every list, keeping the storage.
+    pub fn clear(&mut self) {
+        self.acceptable.clear();
+        if let Some(o) = &mut self.others {
+            o.iter_mut().for_each(PrefList::clear);
+        }
+    }
+}
+
 /// An instantiation's handle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct InstId(pub u64);
@@ -137,7 +192,7 @@ pub struct Slot {
     /// A goal's `^operator` slot, decided by the decision phase.
     pub context: bool,
     /// Preferences by type, in Soar's order.
-    pub lists: [PrefList; PrefType::COUNT],
+    pub lists: PrefLists,
     /// The WMEs of the slot: for a context slot, the selected operator (at most one).
     pub wmes: Vec<(Symbol, WmeId)>,
     /// For a context slot, the acceptable-preference WMEs (`^operator O1 +`).
@@ -193,7 +248,7 @@ impl Slot {
 
     /// Whether the slot holds no preference at all.
     pub fn is_empty(&self) -> bool {
-        self.lists.iter().all(|l| l.is_empty())
+        self.lists.is_empty()
     }
 
     /// Whether the slot holds neither preferences nor WMEs (it can be released).
@@ -206,7 +261,7 @@ impl Slot {
         self.id = id;
         self.attr = attr;
         self.context = context;
-        self.lists.iter_mut().for_each(PrefList::clear);
+        self.lists.clear();
         self.wmes.clear();
         self.acceptable_wmes.clear();
         self.changed = false;
@@ -217,7 +272,7 @@ impl Slot {
 
     /// The preferences of one type.
     pub fn of(&self, t: PrefType) -> &PrefList {
-        &self.lists[t.index()]
+        self.lists.get(t)
     }
 }
 

@@ -319,7 +319,7 @@ impl Agent {
                     if let Some(slots) = self.slots_of.get(&sym) {
                         for &(_, s) in slots {
                             let slot = &self.slots[s];
-                            for list in &slot.lists {
+                            for list in slot.lists.iter() {
                                 for q in list {
                                     steps.push(Work::Pref(*q));
                                 }
