@@ -250,6 +250,27 @@ pub(super) struct ArchNames {
 }
 
 impl ArchNames {
+    /// Whether `a` is an attribute the architecture puts on states and impasses (some with
+    /// several values per state, as `^item`).
+    pub(super) fn is_state_attribute(&self, a: Symbol) -> bool {
+        [
+            self.type_,
+            self.superstate,
+            self.reward_link,
+            self.epmem,
+            self.smem,
+            self.attribute,
+            self.impasse,
+            self.choices,
+            self.quiescence,
+            self.item,
+            self.item_count,
+            self.non_numeric,
+            self.non_numeric_count,
+        ]
+        .contains(&a)
+    }
+
     fn new(syms: &mut Symbols) -> ArchNames {
         let mut s = |name: &str| syms.str(name);
         ArchNames {
@@ -597,20 +618,22 @@ impl Agent {
     /// Add (or replace, as Soar does with a duplicate name) a production.
     pub fn add_production(&mut self, p: &ast::Production) -> Result<(), ProductionError> {
         let prod = Production::compile(p, &mut self.syms)?;
+        self.valued.note(&prod, &self.syms);
         self.add_compiled(prod);
         Ok(())
     }
 
-    /// Add a compiled production (replacing one of the same name).
+    /// Add a compiled production whose actions [`AttrValues`](super::valued::AttrValues)
+    /// has noted (replacing one of the same name).
     pub(super) fn add_compiled(&mut self, prod: Production) {
         if self.by_name.contains_key(&prod.name) {
             self.excise(&prod.name);
         }
-        // The join order's hint: what the productions (this one, and those of its file
-        // already looked at by `load`) do with the attributes it tests.
-        self.valued.note(&prod, &self.syms);
+        // The join order's hint: what the productions noted so far do with the attributes
+        // this one tests. The architecture's own state attributes never count.
         for a in super::valued::tested_attributes(&prod) {
-            let single = self.valued.is_single(&self.syms, a);
+            let single =
+                !self.known.arch.is_state_attribute(a) && self.valued.is_single(&self.syms, a);
             self.matcher.set_single_valued(a, single);
         }
         let idx = self.prods.len();

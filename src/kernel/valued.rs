@@ -13,8 +13,8 @@
 //! and stays so through the productions.
 //!
 //! What the productions do not make is not seen: the architecture's own WMEs (`^item`,
-//! `^superstate`, ... — those attributes are never taken as single) and what an
-//! environment puts on the input link. So the result only ever orders joins; a wrong guess
+//! `^superstate`, ...: the agent never takes those attributes as single, see
+//! `ArchNames::is_state_attribute`) and what an environment puts on the input link. So the result only ever orders joins; a wrong guess
 //! costs partial matches, never matches.
 
 use super::production::{Action, PrefType, Production, RhsValue};
@@ -22,28 +22,6 @@ use crate::rete::cond::{Cond, Operand, Test};
 use crate::rete::store::FxMap;
 use crate::wm::{Symbol, Symbols};
 use std::borrow::Cow;
-
-/// Attributes the architecture makes (several values per object for some of them), never
-/// taken as single-valued whatever the productions do.
-const ARCHITECTURE: &[&str] = &[
-    "superstate",
-    "type",
-    "impasse",
-    "attribute",
-    "choices",
-    "item",
-    "item-count",
-    "non-numeric",
-    "non-numeric-count",
-    "quiescence",
-    "reward-link",
-    "smem",
-    "epmem",
-    "io",
-    "input-link",
-    "output-link",
-    "operator",
-];
 
 /// What the productions seen so far do with each attribute, by the attribute's text (so
 /// that a look at productions not yet loaded interns nothing in the agent's symbols).
@@ -114,10 +92,7 @@ impl AttrValues {
 
     /// Whether the productions noted keep `attr` single-valued.
     pub(crate) fn is_single(&self, syms: &Symbols, attr: Symbol) -> bool {
-        let key = text(syms, attr);
-        !self.any
-            && !ARCHITECTURE.contains(&key.as_ref())
-            && self.made.get(key.as_ref()) == Some(&true)
+        !self.any && self.made.get(text(syms, attr).as_ref()) == Some(&true)
     }
 }
 
@@ -220,15 +195,6 @@ mod tests {
     }
 
     #[test]
-    fn architecture_attributes_are_never_single() {
-        let (v, syms) = values_of(
-            "sp {a (state <s> ^superstate nil) --> (<s> ^thing <t>) (<t> ^item 1 ^type x)}",
-        );
-        assert!(!single(&v, &syms, "item"));
-        assert!(!single(&v, &syms, "type"));
-    }
-
-    #[test]
     fn load_plans_a_proposal_knowing_the_rules_after_it() {
         // The proposal tests `^id` before any rule that makes it is loaded; `load` looks at
         // the whole file first, so `^id` (one per seating, made on new seatings only) is
@@ -237,7 +203,7 @@ mod tests {
         let diags = agent.load_text(
             "sp {propose (state <s> ^seating <st>) (<st> ^name2 <n>) (<g> ^name <n>)
                           (<st> ^id <i>)
-                 --> (<s> ^operator <o> +) (<o> ^name seat ^id <i>)}
+                 --> (<s> ^operator <o> +) (<o> ^name seat ^seat <i>)}
              sp {apply (state <s> ^operator <o>) (<o> ^name seat)
                  --> (<s> ^seating <st>) (<st> ^id 1 ^name2 ann)}",
         );
@@ -251,5 +217,27 @@ mod tests {
                 .unwrap_or_else(|| panic!("{what} in {order}"))
         };
         assert!(at("^id <i>") < at("^name <n>"), "{order}");
+    }
+
+    #[test]
+    fn the_architectures_state_attributes_are_never_taken_as_single() {
+        // `^item` is made here only as one value on a new object, but the architecture
+        // gives an impasse state one `^item` per candidate: following it stays a fan-out.
+        let mut agent = crate::kernel::Agent::new(1);
+        let diags = agent.load_text(
+            "sp {make (state <s> ^superstate nil) --> (<s> ^box <b>) (<b> ^item 1 ^size 2)}
+             sp {test (state <s> ^box <b>) (<b> ^item <i>) (<b> ^size <z>) (<x> ^size <z>)
+                 --> (write <i>)}",
+        );
+        assert!(diags.is_empty(), "{diags:?}");
+        let order = agent.describe("test").expect("a RETE describes its rules");
+        let at = |what: &str| {
+            order
+                .find(what)
+                .unwrap_or_else(|| panic!("{what} in {order}"))
+        };
+        // `^size` (single) is joined before the value lookup, `^item` (a fan-out) after it.
+        assert!(at("(<b> ^size") < at("(<x> ^size"), "{order}");
+        assert!(at("(<b> ^item") > at("(<x> ^size"), "{order}");
     }
 }
