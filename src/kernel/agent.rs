@@ -420,6 +420,8 @@ pub struct Agent {
     pub(super) release_queue: Vec<Symbol>,
     /// Whole decision cycles completed (through the output phase).
     pub(super) cycles: u64,
+    /// Buffers of the ownership pass, kept between calls.
+    pub(super) own_scratch: super::ownership::OwnScratch,
     /// Warnings produced while running (bad RHS calls, max elaborations).
     pub warnings: Vec<String>,
 }
@@ -494,6 +496,7 @@ impl Agent {
             collecting: false,
             release_queue: Vec::new(),
             cycles: 0,
+            own_scratch: Default::default(),
             warnings: Vec::new(),
         };
         a.create_goal(None, ImpasseKind::None, None, &[]);

@@ -40,6 +40,16 @@ pub(super) struct Own {
     pub(super) pinned: bool,
 }
 
+/// The ownership pass's working lists, kept between calls so a pass allocates nothing.
+#[derive(Default)]
+pub(super) struct OwnScratch {
+    seen: Vec<u32>,
+    stack: Vec<Symbol>,
+    marked: Vec<Symbol>,
+    links: Vec<Symbol>,
+    gone: Vec<Symbol>,
+}
+
 impl Agent {
     fn own(&mut self, s: Symbol) -> Option<&mut Own> {
         let Symbol::Id(i) = s else { return None };
@@ -155,11 +165,12 @@ impl Agent {
     /// level (or above) to `id`: then `id` keeps its level and needs no marking (what it
     /// reaches keeps its own). A short backward search from the links' sources; most
     /// demotions (an operator losing its proposal while still selected) end at once.
-    fn anchored(&self, id: Symbol) -> bool {
+    fn anchored(&self, id: Symbol, seen: &mut Vec<u32>, stack: &mut Vec<Symbol>) -> bool {
         const LIMIT: usize = 32;
         let level = self.level_of(id);
-        let mut seen: Vec<u32> = Vec::new();
-        let mut stack = vec![id];
+        seen.clear();
+        stack.clear();
+        stack.push(id);
         while let Some(s) = stack.pop() {
             let Symbol::Id(i) = s else { continue };
             for &f in &self.own[i as usize].from {
@@ -347,14 +358,21 @@ impl Agent {
         for &r in &roots {
             self.own_of(r).unknown = false;
         }
-        let mut marked: Vec<Symbol> = Vec::new();
-        let mut links = Vec::new();
-        for root in roots {
-            if self.anchored(root) {
+        // Buffers kept between calls (this runs at every phase that removed a link).
+        let mut sc = std::mem::take(&mut self.own_scratch);
+        let (mut marked, mut links, mut stack) = (
+            std::mem::take(&mut sc.marked),
+            std::mem::take(&mut sc.links),
+            std::mem::take(&mut sc.stack),
+        );
+        marked.clear();
+        for &root in &roots {
+            if self.anchored(root, &mut sc.seen, &mut stack) {
                 continue;
             }
             let start = self.level_of(root);
-            let mut stack = vec![root];
+            stack.clear();
+            stack.push(root);
             while let Some(s) = stack.pop() {
                 if self.syms.is_goal(s) || self.syms.is_impasse(s) || self.level_of(s) < start {
                     continue;
@@ -411,8 +429,9 @@ impl Agent {
         }
         // (5) Whatever no level reaches is disconnected.
         self.collecting = true;
-        let mut gone = Vec::new();
-        for m in marked {
+        let mut gone = std::mem::take(&mut sc.gone);
+        gone.clear();
+        for m in marked.drain(..) {
             let b = best[&m];
             self.own_of(m).unknown = false;
             if b == u32::MAX {
@@ -426,11 +445,19 @@ impl Agent {
         }
         // A garbage cycle's members still linked to each other while the first of them
         // was collected: their entries can go now.
-        for s in gone {
+        for s in gone.drain(..) {
             self.release_if_unheld(s);
         }
         self.disconnected.clear();
         self.collecting = false;
+        if self.unknown_level.is_empty() {
+            // Its storage back, for the next phase's links (collecting may have queued
+            // new ones meanwhile; then those stay).
+            roots.clear();
+            self.unknown_level = roots;
+        }
+        (sc.marked, sc.links, sc.stack, sc.gone) = (marked, links, stack, gone);
+        self.own_scratch = sc;
     }
 }
 
