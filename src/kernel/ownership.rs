@@ -40,13 +40,21 @@ pub(super) struct Own {
     pub(super) pinned: bool,
 }
 
-/// The ownership pass's working lists, kept between calls so a pass allocates nothing.
+/// The ownership pass's working storage, kept between calls so that a pass allocates
+/// only when it meets more identifiers than any pass before.
 #[derive(Default)]
 pub(super) struct OwnScratch {
+    /// `anchored`'s visited sources and search stack (the stack also serves the marking).
     seen: Vec<u32>,
     stack: Vec<Symbol>,
+    /// Identifiers marked as of unknown level.
     marked: Vec<Symbol>,
+    /// One identifier's links.
     links: Vec<Symbol>,
+    /// Per marked identifier, the best level found; the levels still to pass on.
+    best: crate::rete::store::FxMap<Symbol, u32>,
+    heap: std::collections::BinaryHeap<std::cmp::Reverse<(u32, u32)>>,
+    /// Marked identifiers no level reaches.
     gone: Vec<Symbol>,
 }
 
@@ -358,22 +366,17 @@ impl Agent {
         for &r in &roots {
             self.own_of(r).unknown = false;
         }
-        // Buffers kept between calls (this runs at every phase that removed a link).
+        // Working lists kept between calls (this runs at every phase that removed a link).
         let mut sc = std::mem::take(&mut self.own_scratch);
-        let (mut marked, mut links, mut stack) = (
-            std::mem::take(&mut sc.marked),
-            std::mem::take(&mut sc.links),
-            std::mem::take(&mut sc.stack),
-        );
-        marked.clear();
+        sc.marked.clear();
         for &root in &roots {
-            if self.anchored(root, &mut sc.seen, &mut stack) {
+            if self.anchored(root, &mut sc.seen, &mut sc.stack) {
                 continue;
             }
             let start = self.level_of(root);
-            stack.clear();
-            stack.push(root);
-            while let Some(s) = stack.pop() {
+            sc.stack.clear();
+            sc.stack.push(root);
+            while let Some(s) = sc.stack.pop() {
                 if self.syms.is_goal(s) || self.syms.is_impasse(s) || self.level_of(s) < start {
                     continue;
                 }
@@ -382,18 +385,18 @@ impl Agent {
                     continue;
                 }
                 o.unknown = true;
-                marked.push(s);
-                links.clear();
-                self.links_of(s, &mut links);
-                stack.extend(links.iter().copied());
+                sc.marked.push(s);
+                sc.links.clear();
+                self.links_of(s, &mut sc.links);
+                sc.stack.extend(sc.links.iter().copied());
             }
         }
         // (4) Levels from the unmarked side: each marked identifier starts at the highest
         // level among its unmarked referrers, then levels flow along links between marked
         // identifiers, highest level first (Dijkstra over levels).
-        let mut best: crate::rete::store::FxMap<Symbol, u32> = Default::default();
-        let mut heap = std::collections::BinaryHeap::new();
-        for &m in &marked {
+        sc.best.clear();
+        sc.heap.clear();
+        for &m in &sc.marked {
             let Symbol::Id(i) = m else { continue };
             let mut b = u32::MAX;
             for &f in &self.own[i as usize].from {
@@ -404,48 +407,47 @@ impl Agent {
                     b = b.min(l);
                 }
             }
-            best.insert(m, b);
+            sc.best.insert(m, b);
             if b != u32::MAX {
-                heap.push(std::cmp::Reverse((b, i)));
+                sc.heap.push(std::cmp::Reverse((b, i)));
             }
         }
-        while let Some(std::cmp::Reverse((l, i))) = heap.pop() {
+        while let Some(std::cmp::Reverse((l, i))) = sc.heap.pop() {
             let m = Symbol::Id(i);
-            if best.get(&m).is_some_and(|b| *b < l) {
+            if sc.best.get(&m).is_some_and(|b| *b < l) {
                 continue;
             }
-            links.clear();
-            self.links_of(m, &mut links);
-            for &c in &links {
-                if let Some(b) = best.get_mut(&c)
+            sc.links.clear();
+            self.links_of(m, &mut sc.links);
+            for &c in &sc.links {
+                if let Some(b) = sc.best.get_mut(&c)
                     && l < *b
                 {
                     *b = l;
                     if let Symbol::Id(ci) = c {
-                        heap.push(std::cmp::Reverse((l, ci)));
+                        sc.heap.push(std::cmp::Reverse((l, ci)));
                     }
                 }
             }
         }
         // (5) Whatever no level reaches is disconnected.
         self.collecting = true;
-        let mut gone = std::mem::take(&mut sc.gone);
-        gone.clear();
-        for m in marked.drain(..) {
-            let b = best[&m];
+        sc.gone.clear();
+        for &m in &sc.marked {
+            let b = sc.best[&m];
             self.own_of(m).unknown = false;
             if b == u32::MAX {
-                gone.push(m);
+                sc.gone.push(m);
             } else if let Symbol::Id(i) = m {
                 self.id_level[i as usize] = b;
             }
         }
-        for &s in &gone {
+        for &s in &sc.gone {
             self.collect_id(s);
         }
         // A garbage cycle's members still linked to each other while the first of them
         // was collected: their entries can go now.
-        for s in gone.drain(..) {
+        for &s in &sc.gone {
             self.release_if_unheld(s);
         }
         self.disconnected.clear();
@@ -456,7 +458,6 @@ impl Agent {
             roots.clear();
             self.unknown_level = roots;
         }
-        (sc.marked, sc.links, sc.stack, sc.gone) = (marked, links, stack, gone);
         self.own_scratch = sc;
     }
 }
