@@ -22,6 +22,13 @@ pub fn run(args: &BenchArgs) -> ExitCode {
     if cfg!(debug_assertions) {
         eprintln!("note: a debug build; run `cargo run --release -- bench` for meaningful figures");
     }
+    // Which build made the figures: `scripts/pgo-build` sets COGNICELL_BUILD=pgo.
+    let build = if cfg!(debug_assertions) {
+        "debug"
+    } else {
+        option_env!("COGNICELL_BUILD").unwrap_or("release")
+    };
+    println!("build: {build}");
     println!("{:<40} {:>14}  note", "workload", "median");
     for a in areas {
         let rows = match a {
