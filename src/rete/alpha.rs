@@ -311,6 +311,7 @@ impl AlphaNet {
         }
     }
 
+    #[inline(always)]
     fn insert(&mut self, a: u32, w: WmeId, wme: &Wme, wm: &WorkingMemory) {
         let m = &mut self.amems[a];
         m.count += 1;
@@ -355,6 +356,7 @@ impl AlphaNet {
         }
     }
 
+    #[inline(always)]
     fn insert_entry(&mut self, index: u32, w: WmeId, wme: &Wme) {
         let b = self.bucket_for(index, wme);
         let head = self.buckets[b].head;
@@ -395,6 +397,7 @@ impl AlphaNet {
     /// Unlink entry `e` from its bucket (not from its WME's list) and free it; an emptied
     /// bucket is kept for its key's return when `keep` (a WME leaving), else dropped (its
     /// index going).
+    #[inline(always)]
     fn unlink_entry(&mut self, e: u32, wme: &Wme, keep: bool) {
         let Entry {
             next,

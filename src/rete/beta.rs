@@ -185,7 +185,7 @@ impl Node {
 
 impl Rete {
     /// The value at `loc` for token `t` of a node at depth `depth`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn loc_value(&self, t: u32, depth: u16, loc: Loc, wm: &WorkingMemory) -> Symbol {
         let holder = self.toks.up(t, depth - loc.depth - 1);
         let w = wm.wme(WmeId(self.toks.pool[holder].wme));
@@ -193,7 +193,7 @@ impl Rete {
     }
 
     /// The join key of token `t` at `node` (for its memory bucket).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn left_key(&self, node: u32, t: u32, wm: &WorkingMemory) -> Key {
         let n = &self.nodes[node];
         let Some(s) = n.spec() else { return [PAD; 3] };
@@ -210,6 +210,7 @@ impl Rete {
     /// if the memory was empty. A memory that could be hashed stays a plain list (no hash
     /// probe per token, no bucket per key) while it holds few tokens, and is hashed for
     /// good when it grows past the threshold.
+    #[inline(always)]
     pub(crate) fn mem_insert(&mut self, node: u32, t: u32, key: &Key, wm: &WorkingMemory) {
         let n = &self.nodes[node];
         let b = if n.single == NONE {
@@ -229,7 +230,7 @@ impl Rete {
     }
 
     /// Put token `t` at the head of bucket `b` of `node`'s memory (counts untouched).
-    #[inline]
+    #[inline(always)]
     fn push_token(&mut self, node: u32, b: u32, t: u32) {
         let head = self.buckets[b].head;
         if head == NONE && self.nodes[node].single != b {
@@ -298,7 +299,7 @@ impl Rete {
             .is_none_or(|k| self.left_key(node, t, wm) == *k)
     }
 
-    #[inline]
+    #[inline(always)]
     fn bucket_for(&mut self, node: u32, key: &Key) -> u32 {
         let mask = self.nodes[node].mask();
         if let Some(b) = self.left.get(node, mask, key) {
@@ -324,6 +325,7 @@ impl Rete {
 
     /// Take token `t` out of its node's memory; unlink the node from its alpha memory if
     /// the memory became empty. An emptied bucket leaves the table under the key it keeps.
+    #[inline(always)]
     pub(crate) fn mem_remove(&mut self, t: u32) {
         let tok = self.toks.pool[t];
         let (node, b) = (tok.node, tok.bucket);
@@ -439,6 +441,7 @@ impl Rete {
     }
 
     /// The nodes linked to alpha memory `a`, into `out`.
+    #[inline(always)]
     pub(crate) fn successors(&self, a: u32, out: &mut Vec<u32>) {
         out.clear();
         let mut n = self.alpha.amems[a].succ;

@@ -110,7 +110,7 @@ fn pair(mask: u8) -> (usize, usize) {
 
 impl BucketMap {
     /// The bucket of `owner` for `k` (fields in `mask`, which is not 0).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn get(&self, owner: u32, mask: u8, k: &Key) -> Option<u32> {
         match mask.count_ones() {
             1 => self

@@ -15,7 +15,7 @@ use crate::wm::{Symbol, WmeId};
 impl Rete {
     /// Whether WME fields `f` pass the non-key tests of join or negative `node` against
     /// token `t`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn join_tests(&self, node: u32, t: u32, f: &[Symbol; 3], cx: &Ctx) -> bool {
         let n = &self.nodes[node];
         let Some(s) = n.spec() else { return true };
@@ -27,7 +27,7 @@ impl Rete {
     /// The alpha-side bucket of join or negative `node` for key `key`, and the fields its
     /// WMEs must still be checked on (0: none; the join's mask while the alpha memory is a
     /// plain list, not yet hashed).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn right_bucket(&self, node: u32, key: &Key) -> Option<(u32, u8)> {
         let s = self.nodes[node].spec()?;
         let amem = &self.alpha.amems[s.amem];
@@ -55,6 +55,7 @@ impl Rete {
     /// match through them would be retracted in the same phase (see
     /// [`crate::rete::Matcher::will_remove`]). Inside a subnetwork such a match would
     /// block its owner meanwhile, which Soar's order makes visible, so it is built.
+    #[inline(always)]
     pub(crate) fn join_left(&mut self, node: u32, t: u32, cx: &Ctx) {
         let key = self.left_key(node, t, cx.wm);
         self.mem_insert(node, t, &key, cx.wm);
@@ -79,6 +80,7 @@ impl Rete {
     /// WME `w` (fields `f`) arrives at join `node`: join it with the matching tokens that
     /// were there before this call, except (outside subnetworks, as in
     /// [`Rete::join_left`]) those that will go with a WME announced for removal.
+    #[inline(always)]
     pub(crate) fn join_right(&mut self, node: u32, w: u32, f: &[Symbol; 3], cx: &Ctx) {
         let Some(b) = self.left_bucket(node, f) else {
             return;

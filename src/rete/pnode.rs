@@ -17,6 +17,7 @@ use std::cmp::Ordering;
 impl Rete {
     /// A token arrives at production node `node`: a new instantiation, named by the next
     /// serial number.
+    #[inline(always)]
     pub(crate) fn prod_left(&mut self, node: u32, t: u32, cx: &Ctx) {
         self.mem_insert(node, t, &[PAD; 3], cx.wm);
         let i = t as usize;
@@ -29,6 +30,7 @@ impl Rete {
     }
 
     /// Report token `t` of production node `node` as asserted or retracted.
+    #[inline(always)]
     pub(crate) fn record(&mut self, node: u32, t: u32, assert: bool) {
         let Kind::Prod { rule, .. } = self.nodes[node].kind else {
             return;
@@ -49,6 +51,7 @@ impl Rete {
     }
 
     /// The WMEs of production token `t`, in the rule's order of positive patterns.
+    #[inline(always)]
     pub(crate) fn token_wmes(&self, node: u32, t: u32) -> Box<[WmeId]> {
         let Kind::Prod { slots, .. } = &self.nodes[node].kind else {
             return Box::new([]);

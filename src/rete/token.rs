@@ -62,7 +62,7 @@ pub(crate) struct Tokens {
 impl Tokens {
     /// A new token of `node` under `parent` with `wme`, linked as the parent's first
     /// child and its WME's first token.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn make(&mut self, node: u32, parent: u32, wme: u32, epoch: u32) -> u32 {
         let next_sib = if parent == NONE {
             NONE
@@ -106,7 +106,7 @@ impl Tokens {
 
     /// Take `t` off its parent's and its WME's lists and free it (its memory bucket is
     /// the node's business).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn unlink_and_free(&mut self, t: u32) {
         let Tok {
             parent,
@@ -139,7 +139,7 @@ impl Tokens {
     }
 
     /// The ancestor of `t` that is `up` steps above it.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn up(&self, mut t: u32, up: u16) -> u32 {
         for _ in 0..up {
             t = self.pool[t].parent;
