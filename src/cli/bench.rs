@@ -19,11 +19,9 @@ pub fn run(args: &BenchArgs) -> ExitCode {
     } else {
         args.areas.iter().map(String::as_str).collect()
     };
-    if cfg!(debug_assertions) {
-        eprintln!("note: a debug build; run `cargo run --release -- bench` for meaningful figures");
-    }
     // Which build made the figures: `scripts/pgo-build` sets COGNICELL_BUILD=pgo.
     let build = if cfg!(debug_assertions) {
+        eprintln!("note: a debug build; run `cargo run --release -- bench` for meaningful figures");
         "debug"
     } else {
         option_env!("COGNICELL_BUILD").unwrap_or("release")
