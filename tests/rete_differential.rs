@@ -442,9 +442,16 @@ proptest! {
         rules in prop::collection::vec(rule_strategy(), 1..4),
         ops in prop::collection::vec(op_strategy(), 1..40),
         hash_at in hash_threshold(),
+        hints in 0u8..64,
     ) {
         let mut h = Harness::new();
         h.rete.set_hash_threshold(hash_at);
+        // Join-order hints (bits 0-2: attributes a, b, c are control flags; bits 3-5:
+        // single-valued): they change the order of the joins, never the matches.
+        for (k, &a) in h.u.attrs.clone().iter().enumerate() {
+            h.rete.set_flag_attribute(a, hints & (1 << k) != 0);
+            h.rete.set_single_valued(a, hints & (8 << k) != 0);
+        }
         for op in &initial {
             h.step(op)?;
         }

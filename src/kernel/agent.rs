@@ -638,6 +638,8 @@ impl Agent {
             let single =
                 !self.known.arch.is_state_attribute(a) && self.valued.is_single(&self.syms, a);
             self.matcher.set_single_valued(a, single);
+            let flag = !self.known.arch.is_state_attribute(a) && self.valued.is_flag(&self.syms, a);
+            self.matcher.set_flag_attribute(a, flag);
         }
         let idx = self.prods.len();
         let rule = prod.lhs.clone();

@@ -313,9 +313,9 @@ impl Agent {
 
     /// Records name identifiers: count them, so that a collected identifier's entry is
     /// reused only after the last record naming it is gone.
-    pub(super) fn hold_ids(&mut self, ids: impl IntoIterator<Item = Symbol>, hold: bool) {
-        for s in ids {
-            let Some(o) = self.own(s) else { continue };
+    pub(super) fn hold_ids(&mut self, r: &super::results::Record, hold: bool) {
+        r.for_each_id(|s| {
+            let Some(o) = self.own(s) else { return };
             if hold {
                 o.held += 1;
             } else {
@@ -324,7 +324,7 @@ impl Agent {
                     self.release_if_unheld(s);
                 }
             }
-        }
+        });
     }
 
     /// Soar's `do_buffered_link_changes`: settle the levels of identifiers whose links

@@ -75,29 +75,32 @@ pub(super) struct Record {
 }
 
 impl Record {
-    /// The identifiers it names (with repeats), without collecting them: a record is
-    /// walked once when kept and once when let go.
-    fn identifiers(&self) -> impl Iterator<Item = Symbol> + '_ {
-        let in_conds = self.conds.iter().flat_map(|c| [c.id, c.attr, c.value]);
-        let in_negs = self.negs.iter().flat_map(|n| {
-            let tests = n
-                .pattern
-                .id
-                .iter()
-                .chain(&n.pattern.attr)
-                .chain(&n.pattern.value);
-            std::iter::once(n.id).chain(tests.flat_map(|t| {
-                let consts: &[Symbol] = match t {
-                    Test::Eq(Operand::Const(c)) | Test::Rel(_, Operand::Const(c)) => {
-                        std::slice::from_ref(c)
+    /// Call `f` on each identifier it names (with repeats), without collecting them: a
+    /// record is walked once when kept and once when let go. (Plain loops: the chain of
+    /// iterator adaptors this was cost arithmetic 4 % of its instructions.)
+    pub(super) fn for_each_id(&self, mut f: impl FnMut(Symbol)) {
+        let mut id = |s: Symbol| {
+            if s.is_id() {
+                f(s)
+            }
+        };
+        for c in self.conds.iter() {
+            id(c.id);
+            id(c.attr);
+            id(c.value);
+        }
+        for n in self.negs.iter() {
+            id(n.id);
+            for tests in [&n.pattern.id, &n.pattern.attr, &n.pattern.value] {
+                for t in tests {
+                    match t {
+                        Test::Eq(Operand::Const(c)) | Test::Rel(_, Operand::Const(c)) => id(*c),
+                        Test::OneOf(cs) => cs.iter().for_each(|c| id(*c)),
+                        _ => {}
                     }
-                    Test::OneOf(cs) => cs,
-                    _ => &[],
-                };
-                consts.iter().copied()
-            }))
-        });
-        in_conds.chain(in_negs).filter(|s| s.is_id())
+                }
+            }
+        }
     }
 }
 
@@ -208,16 +211,16 @@ impl Agent {
 
     /// Keep a record; the identifiers it names keep their table entries while it lives.
     fn insert_record(&mut self, key: u64, r: Record) {
-        self.hold_ids(r.identifiers(), true);
+        self.hold_ids(&r, true);
         if let Some(old) = self.records.insert(key, r) {
-            self.hold_ids(old.identifiers(), false);
+            self.hold_ids(&old, false);
         }
     }
 
     /// Forget a record, letting go of the identifiers it names.
     fn remove_record(&mut self, key: u64) -> Option<Record> {
         let r = self.records.remove(&key)?;
-        self.hold_ids(r.identifiers(), false);
+        self.hold_ids(&r, false);
         Some(r)
     }
 

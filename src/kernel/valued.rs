@@ -1,5 +1,5 @@
-//! Which attributes the productions keep single-valued: a hint for the matcher's join
-//! order, read off the productions' actions.
+//! Which attributes the productions keep single-valued, and which they use as control
+//! flags: hints for the matcher's join order, read off the productions' actions.
 //!
 //! The RETE cannot know how many values an attribute has per object, so its planner takes
 //! following an attribute from a known object for a fan-out of a few (Soar's
@@ -11,6 +11,13 @@
 //! attribute that every action makes only as one value on an identifier the action itself
 //! creates, or as the replacement of a value the same action removes, starts single-valued
 //! and stays so through the productions.
+//!
+//! The same reading finds control flags: an attribute that actions step between constants
+//! on one object (`(<ctx> ^state start - ^state assign_seats)`). A condition testing one
+//! against a constant holds for a phase, then not; joined first (it is the cheapest
+//! check), each flip rebuilds every partial match below it, so the planner tests it last
+//! (Manners' `find-seating` made 1.39 million tokens for its 97,000 matches that way;
+//! with the phase tested last, 0.34 million).
 //!
 //! What the productions do not make is not seen: the architecture's own WMEs (`^item`,
 //! `^superstate`, ...: the agent never takes those attributes as single, see
@@ -32,6 +39,11 @@ pub(crate) struct AttrValues {
     /// Some action makes an attribute given by a variable or a function: any attribute may
     /// get several values, and nothing is taken as single-valued.
     any: bool,
+    /// Per attribute: the constants actions set it to while removing a value of it from
+    /// the same object (`(<ctx> ^state start - ^state assign_seats)`). Two or more make
+    /// the attribute a control flag: its value steps between constants while its object
+    /// stays, so a test of it against a constant holds only for a while.
+    flag_values: FxMap<String, Vec<Symbol>>,
 }
 
 impl AttrValues {
@@ -68,6 +80,28 @@ impl AttrValues {
                 _ => {}
             }
         }
+        // The constants set on an object whose old value of the same attribute goes.
+        for a in &p.actions {
+            let Action::Make {
+                id: RhsValue::Var(v),
+                attr: RhsValue::Const(attr),
+                value: RhsValue::Const(value),
+                pref: PrefType::Acceptable,
+                ..
+            } = a
+            else {
+                continue;
+            };
+            if per.iter().any(|e| e.0 == *v && e.1 == *attr && e.3 > 0) {
+                let values = self
+                    .flag_values
+                    .entry(text(syms, *attr).into_owned())
+                    .or_default();
+                if !values.contains(value) {
+                    values.push(*value);
+                }
+            }
+        }
         let lhs_vars = p.lhs.nvars;
         for (v, attr, adds, removes) in per {
             if adds == 0 {
@@ -88,6 +122,13 @@ impl AttrValues {
                 self.made.insert(key.into_owned(), single);
             }
         }
+    }
+
+    /// Whether the productions noted step `attr` between constants (a control flag).
+    pub(crate) fn is_flag(&self, syms: &Symbols, attr: Symbol) -> bool {
+        self.flag_values
+            .get(text(syms, attr).as_ref())
+            .is_some_and(|v| v.len() >= 2)
     }
 
     /// Whether the productions noted keep `attr` single-valued.
@@ -145,6 +186,21 @@ mod tests {
         (v, syms)
     }
 
+    /// The join order an agent loading `src` gives production `rule`.
+    fn planned(src: &str, rule: &str) -> String {
+        let mut agent = crate::kernel::Agent::new(1);
+        let diags = agent.load_text(src);
+        assert!(diags.is_empty(), "{diags:?}");
+        agent.describe(rule).expect("a RETE describes its rules")
+    }
+
+    /// Where `what` appears in `order`.
+    fn position(order: &str, what: &str) -> usize {
+        order
+            .find(what)
+            .unwrap_or_else(|| panic!("{what} in {order}"))
+    }
+
     fn single(v: &AttrValues, syms: &Symbols, attr: &str) -> bool {
         let mut syms = syms.clone();
         let a = syms.str(attr);
@@ -175,6 +231,34 @@ mod tests {
     }
 
     #[test]
+    fn an_attribute_stepped_between_constants_is_a_control_flag() {
+        let (v, syms) = values_of(
+            "sp {a (state <s> ^context <c>) (<c> ^state start)
+                 --> (<c> ^state start - ^state assign)}
+             sp {b (state <s> ^context <c>) (<c> ^state assign)
+                 --> (<c> ^state assign - ^state done)}
+             sp {c (state <s> ^column <k>) (<k> ^next nil)
+                 --> (<k> ^next nil - ^next <n>) (<n> ^next nil)}
+             sp {d (state <s> ^count <k>) (<k> ^c <c>) --> (<k> ^c <c> - ^c (+ <c> 1))}
+             sp {e (state <s> ^seating <t>) --> (<t> ^done yes) (<s> ^mode on)}
+             sp {f (state <s> ^seating <t>) (<t> ^done yes) --> (<t> ^done yes - ^done no)}",
+        );
+        let flag = |a: &str| {
+            let mut syms = syms.clone();
+            let a = syms.str(a);
+            v.is_flag(&syms, a)
+        };
+        assert!(flag("state"), "set to start, assign and done in place");
+        assert!(!flag("next"), "replaced by a new object: one constant only");
+        assert!(!flag("c"), "replaced by a computed value");
+        assert!(
+            !flag("done"),
+            "one constant set in place (yes is made only on objects as they are made)"
+        );
+        assert!(!flag("mode"), "made, never removed");
+    }
+
+    #[test]
     fn one_multi_valued_maker_spoils_an_attribute_and_a_variable_attribute_spoils_all() {
         let (v, syms) = values_of(
             "sp {a (state <s> ^superstate nil) --> (<s> ^thing <t>) (<t> ^size 1)}
@@ -199,43 +283,48 @@ mod tests {
         // The proposal tests `^id` before any rule that makes it is loaded; `load` looks at
         // the whole file first, so `^id` (one per seating, made on new seatings only) is
         // joined right after the seating, ahead of the guests found by name.
-        let mut agent = crate::kernel::Agent::new(1);
-        let diags = agent.load_text(
+        let order = planned(
             "sp {propose (state <s> ^seating <st>) (<st> ^name2 <n>) (<g> ^name <n>)
                           (<st> ^id <i>)
                  --> (<s> ^operator <o> +) (<o> ^name seat ^seat <i>)}
              sp {apply (state <s> ^operator <o>) (<o> ^name seat)
                  --> (<s> ^seating <st>) (<st> ^id 1 ^name2 ann)}",
+            "propose",
         );
-        assert!(diags.is_empty(), "{diags:?}");
-        let order = agent
-            .describe("propose")
-            .expect("a RETE describes its rules");
-        let at = |what: &str| {
-            order
-                .find(what)
-                .unwrap_or_else(|| panic!("{what} in {order}"))
-        };
+        let at = |what: &str| position(&order, what);
         assert!(at("^id <i>") < at("^name <n>"), "{order}");
+    }
+
+    #[test]
+    fn a_proposal_tests_its_phase_flag_last() {
+        // Miss Manners' shape: the context steps between phases; the proposal's chain over
+        // seatings and guests is kept while the phase changes, and only the last join
+        // (the phase test) is redone.
+        let order = planned(
+            "sp {propose (state <s> ^context <c> ^seating <st>) (<c> ^state assign)
+                          (<st> ^name2 <n>) (<g> ^name <n>)
+                 --> (<s> ^operator <o> +) (<o> ^name seat ^guest <g>)}
+             sp {apply (state <s> ^operator.name seat ^context <c>)
+                 --> (<c> ^state assign - ^state check)}
+             sp {back (state <s> ^operator.name back ^context <c>)
+                 --> (<c> ^state check - ^state assign)}",
+            "propose",
+        );
+        let at = |what: &str| position(&order, what);
+        assert!(at("^state assign") > at("(<g> ^name <n>)"), "{order}");
     }
 
     #[test]
     fn the_architectures_state_attributes_are_never_taken_as_single() {
         // `^item` is made here only as one value on a new object, but the architecture
         // gives an impasse state one `^item` per candidate: following it stays a fan-out.
-        let mut agent = crate::kernel::Agent::new(1);
-        let diags = agent.load_text(
+        let order = planned(
             "sp {make (state <s> ^superstate nil) --> (<s> ^box <b>) (<b> ^item 1 ^size 2)}
              sp {test (state <s> ^box <b>) (<b> ^item <i>) (<b> ^size <z>) (<x> ^size <z>)
                  --> (write <i>)}",
+            "test",
         );
-        assert!(diags.is_empty(), "{diags:?}");
-        let order = agent.describe("test").expect("a RETE describes its rules");
-        let at = |what: &str| {
-            order
-                .find(what)
-                .unwrap_or_else(|| panic!("{what} in {order}"))
-        };
+        let at = |what: &str| position(&order, what);
         // `^size` (single) is joined before the value lookup, `^item` (a fan-out) after it.
         assert!(at("(<b> ^size") < at("(<x> ^size"), "{order}");
         assert!(at("(<b> ^item") > at("(<x> ^size"), "{order}");

@@ -75,6 +75,7 @@ impl Rete {
                 &rule,
                 &self.multi,
                 &self.single,
+                &self.flags,
                 cx.syms.find_str("operator"),
             ),
             var_loc: vec![None; rule.nvars as usize],

@@ -143,6 +143,10 @@ pub trait Matcher {
     /// A hint from the productions' actions: they keep `attr` single-valued (or no longer
     /// do). Only the join order may change with it. Give it before adding the rules.
     fn set_single_valued(&mut self, _attr: Symbol, _single: bool) {}
+    /// A hint from the productions' actions: they step `attr` between constants on one
+    /// object (a control flag such as `^state`), or no longer do. Only the join order may
+    /// change with it. Give it before adding the rules.
+    fn set_flag_attribute(&mut self, _attr: Symbol, _flag: bool) {}
     /// How the matcher holds a rule, for `print --internal` (the RETE: its join order and
     /// nodes); `None` when the matcher has nothing to show.
     fn describe(&self, _rule: RuleId, _syms: &Symbols) -> Option<String> {

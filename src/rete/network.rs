@@ -109,6 +109,8 @@ pub struct Rete {
     pub(crate) multi: FxMap<crate::wm::Symbol, u32>,
     /// Attributes the productions keep single-valued, for join ordering.
     pub(crate) single: super::store::FxSet<crate::wm::Symbol>,
+    /// Control-flag attributes, for join ordering.
+    pub(crate) flags: super::store::FxSet<crate::wm::Symbol>,
     scratch_amems: Vec<u32>,
     scratch_succ: Vec<u32>,
     /// The walk over a doomed WME's tokens ([`Matcher::will_remove`]).
@@ -149,6 +151,7 @@ impl Rete {
             hash_at: DEFAULT_HASH_AT,
             multi: FxMap::default(),
             single: Default::default(),
+            flags: Default::default(),
             scratch_amems: Vec::new(),
             scratch_succ: Vec::new(),
             scratch_tokens: Vec::new(),
@@ -192,6 +195,18 @@ impl Rete {
             self.single.insert(attr);
         } else {
             self.single.remove(&attr);
+        }
+    }
+
+    /// Say whether the productions step `attr` between constants on one object (a control
+    /// flag): the join order of productions added afterwards tests it against a constant
+    /// only once the rest of the chain is joined, so that a flip rebuilds one level, not
+    /// every partial match below it.
+    pub fn set_flag_attribute(&mut self, attr: crate::wm::Symbol, flag: bool) {
+        if flag {
+            self.flags.insert(attr);
+        } else {
+            self.flags.remove(&attr);
         }
     }
 
@@ -439,6 +454,10 @@ impl Matcher for Rete {
 
     fn set_single_valued(&mut self, attr: crate::wm::Symbol, single: bool) {
         Rete::set_single_valued(self, attr, single);
+    }
+
+    fn set_flag_attribute(&mut self, attr: crate::wm::Symbol, flag: bool) {
+        Rete::set_flag_attribute(self, attr, flag);
     }
 
     fn describe(&self, rule: RuleId, syms: &crate::wm::Symbols) -> Option<String> {

@@ -10,7 +10,9 @@
 //! selected operator has one value, whatever `multi-attributes` says), breaking ties in
 //! favour of the object bound most recently (so an object's attributes are tested
 //! together) and then by rule order. A negation is placed as soon as every variable it
-//! shares with the enclosing conditions is bound.
+//! shares with the enclosing conditions is bound. A test of a control flag against a
+//! constant (`(<ctx> ^state assign_seats)`, see `kernel::valued`) goes last, whatever
+//! its cost: its flips then rebuild one level of the chain, not the whole chain.
 
 use super::cond::{Cond, Operand, Pattern, Rel, Rule, Test, Var};
 use super::store::{FxMap, FxSet};
@@ -36,6 +38,12 @@ pub(crate) struct Hints {
     /// a single value on a new object, or replaces the value it removes; see
     /// `kernel::valued`): following one from a known object fans out to one value.
     pub single: FxSet<Symbol>,
+    /// Control flags: attributes the productions step between constants on one object
+    /// (`(<ctx> ^state start - ^state assign_seats)`). A test of one against a constant
+    /// holds only for a while; see [`Rete::set_flag_attribute`].
+    ///
+    /// [`Rete::set_flag_attribute`]: super::Rete::set_flag_attribute
+    pub flags: FxSet<Symbol>,
 }
 
 impl Hints {
@@ -44,6 +52,7 @@ impl Hints {
         rule: &Rule,
         multi: &FxMap<Symbol, u32>,
         single: &FxSet<Symbol>,
+        flags: &FxSet<Symbol>,
         operator: Option<Symbol>,
     ) -> Hints {
         fn walk(cs: &[Cond], ids: &mut [bool]) {
@@ -86,6 +95,7 @@ impl Hints {
             op_vars,
             operator,
             single: single.clone(),
+            flags: flags.clone(),
         }
     }
 }
@@ -351,6 +361,17 @@ pub(crate) fn plan(conds: &[Cond], bound_before: &[bool], hints: &Hints) -> Vec<
             }
         }
     }
+    // Tests of a control flag against a constant (`(<ctx> ^state assign_seats)`) go last: the rest of the chain then stays built while
+    // the flag flips, and each flip rebuilds one level instead of every partial match
+    // below it (Miss Manners' `find-seating` rebuilt its whole chain at each phase).
+    let mut deferred = Vec::new();
+    pos.retain(|&i| {
+        let later = deferred_flag_test(conds, i, bound_before, hints);
+        if later {
+            deferred.push(i);
+        }
+        !later
+    });
     let mut order = Vec::with_capacity(conds.len());
     loop {
         let best = best_positive(conds, &pos, &bound, &when, hints);
@@ -385,8 +406,40 @@ pub(crate) fn plan(conds: &[Cond], bound_before: &[bool], hints: &Hints) -> Vec<
             }
         }
     }
+    order.extend(deferred);
     order.extend(negs.into_iter().map(|(i, _)| i));
     order
+}
+
+/// Whether positive condition `i` of `conds` tests a control flag against a constant
+/// and binds nothing that the level's other positive patterns (or the levels above) do
+/// not bind, so that it can wait until the end of the chain.
+fn deferred_flag_test(conds: &[Cond], i: usize, bound_before: &[bool], hints: &Hints) -> bool {
+    let Cond::Pos(p) = &conds[i] else {
+        return false;
+    };
+    flag_test(p, hints)
+        && eq_vars(p).all(|v| {
+            bound_before[v as usize]
+                || conds.iter().enumerate().any(|(j, c)| {
+                    j != i
+                        && matches!(c, Cond::Pos(q) if !flag_test(q, hints)
+                            && eq_vars(q).any(|w| w == v))
+                })
+        })
+}
+
+/// Whether `p` tests a control flag (see [`Hints::flags`]) against a constant: on a
+/// state or impasse pattern, or an acceptable preference, it is never one.
+fn flag_test(p: &Pattern, hints: &Hints) -> bool {
+    !p.acceptable
+        && p.attr
+            .iter()
+            .any(|t| matches!(t, Test::Eq(Operand::Const(a)) if hints.flags.contains(a)))
+        && p.value
+            .iter()
+            .any(|t| matches!(t, Test::Eq(Operand::Const(_))))
+        && !p.id.iter().any(|t| matches!(t, Test::Goal | Test::Impasse))
 }
 
 #[cfg(test)]
@@ -422,7 +475,13 @@ mod tests {
             nvars: 8,
             var_names: vec![],
         };
-        Hints::for_rule(&rule, &FxMap::default(), &Default::default(), operator)
+        Hints::for_rule(
+            &rule,
+            &FxMap::default(),
+            &Default::default(),
+            &Default::default(),
+            operator,
+        )
     }
 
     #[test]
@@ -675,14 +734,26 @@ mod tests {
         let order = plan(
             &conds,
             &[false; 8],
-            &Hints::for_rule(&rule, &multi, &Default::default(), Some(operator)),
+            &Hints::for_rule(
+                &rule,
+                &multi,
+                &Default::default(),
+                &Default::default(),
+                Some(operator),
+            ),
         );
         assert_eq!(order.last(), Some(&1), "{order:?}");
         // Without knowing the operator attribute, the declared fan-outs decide.
         let order = plan(
             &conds,
             &[false; 8],
-            &Hints::for_rule(&rule, &multi, &Default::default(), None),
+            &Hints::for_rule(
+                &rule,
+                &multi,
+                &Default::default(),
+                &Default::default(),
+                None,
+            ),
         );
         assert_ne!(order.last(), Some(&1), "{order:?}");
     }
@@ -713,6 +784,64 @@ mod tests {
         // A declared count still wins over the hint.
         h.multi.insert(id, 4);
         assert_eq!(plan(&conds, &bound, &h), vec![0, 1, 2, 3]);
+    }
+
+    #[test]
+    fn a_control_flag_is_tested_after_the_chain_it_would_rebuild() {
+        let mut syms = Symbols::new();
+        let (context, st, assign, seating, name2, name, ctx_root) = (
+            syms.str("context"),
+            syms.str("state"),
+            syms.str("assign_seats"),
+            syms.str("seating"),
+            syms.str("name2"),
+            syms.str("name"),
+            syms.str("root"),
+        );
+        // (state <s> ^context <c>) (<c> ^state assign_seats) (<s> ^seating <st>)
+        // (<st> ^name2 <n>) (<g> ^name <n>): a check on the context comes first by cost;
+        // with `^state` a control flag it waits for the end, where a flip rebuilds one
+        // level. Its object stays bound by the pattern that reaches it.
+        let conds = vec![
+            Cond::Pos(pat(state(0), c(context), v(1))),
+            Cond::Pos(pat(v(1), c(st), c(assign))),
+            Cond::Pos(pat(state(0), c(seating), v(2))),
+            Cond::Pos(pat(v(2), c(name2), v(3))),
+            Cond::Pos(pat(v(4), c(name), v(3))),
+        ];
+        let bound = [false; 8];
+        let mut h = hints(&conds);
+        assert_eq!(plan(&conds, &bound, &h)[..2], [0, 1]);
+        h.flags.insert(st);
+        let order = plan(&conds, &bound, &h);
+        assert_eq!(order.last(), Some(&1), "{order:?}");
+        assert_eq!(order.len(), 5);
+        // A flag test that is the only way to its object is not deferred: it binds it.
+        let alone = vec![
+            Cond::Pos(pat(v(1), c(st), c(assign))),
+            Cond::Pos(pat(v(1), c(ctx_root), v(2))),
+        ];
+        let h = {
+            let mut h = hints(&alone);
+            h.flags.insert(st);
+            h
+        };
+        let order = plan(&alone, &bound, &h);
+        assert_eq!(order.len(), 2);
+        assert!(order.contains(&0) && order.contains(&1), "{order:?}");
+        // Two flag tests on one object found by neither: neither is deferred.
+        let both = vec![
+            Cond::Pos(pat(v(1), c(st), c(assign))),
+            Cond::Pos(pat(v(1), c(st), c(name))),
+        ];
+        let h = {
+            let mut h = hints(&both);
+            h.flags.insert(st);
+            h
+        };
+        let mut order = plan(&both, &bound, &h);
+        order.sort_unstable();
+        assert_eq!(order, vec![0, 1]);
     }
 
     #[test]
