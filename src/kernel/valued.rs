@@ -312,6 +312,11 @@ mod tests {
         );
         let at = |what: &str| position(&order, what);
         assert!(at("^state assign") > at("(<g> ^name <n>)"), "{order}");
+        // `print --internal` says why the check sits at the end.
+        assert!(
+            order.contains("(<c> ^state assign)  hash id=<c>  control flag"),
+            "{order}"
+        );
     }
 
     #[test]

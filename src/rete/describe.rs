@@ -44,6 +44,13 @@ impl Rete {
                     .collect();
                 let _ = write!(line, "  hash {}", keys.join(" "));
             }
+            if matches!(n.kind, Kind::Join(_))
+                && let Some(Cond::Pos(pat)) = cond_at(&p.rule, &step.path)
+                && super::order::flag_test(pat, &self.flags)
+            {
+                // Why a cheap check sits at the end of its chain (see `order.rs`).
+                line.push_str("  control flag");
+            }
             let _ = write!(line, "  [{} tokens, {} made", n.count, n.made);
             if n.refs > 1 {
                 let _ = write!(line, ", shared by {}", n.refs);
@@ -56,8 +63,8 @@ impl Rete {
     }
 }
 
-/// The condition at `path` in Soar-like syntax.
-fn cond_text(rule: &Rule, path: &[u16], syms: &Symbols) -> String {
+/// The condition at `path` (indices through conjunctive negations).
+fn cond_at<'r>(rule: &'r Rule, path: &[u16]) -> Option<&'r Cond> {
     let mut conds = &rule.conds;
     let mut cond = None;
     for &i in path {
@@ -67,7 +74,12 @@ fn cond_text(rule: &Rule, path: &[u16], syms: &Symbols) -> String {
             conds = cs;
         }
     }
-    match cond {
+    cond
+}
+
+/// The condition at `path` in Soar-like syntax.
+fn cond_text(rule: &Rule, path: &[u16], syms: &Symbols) -> String {
+    match cond_at(rule, path) {
         Some(Cond::Pos(p)) => pattern_text(p, rule, syms),
         Some(Cond::Neg(p)) => format!("-{}", pattern_text(p, rule, syms)),
         Some(Cond::Ncc(cs)) => format!("-{{ {} conditions }}", cs.len()),

@@ -418,24 +418,24 @@ fn deferred_flag_test(conds: &[Cond], i: usize, bound_before: &[bool], hints: &H
     let Cond::Pos(p) = &conds[i] else {
         return false;
     };
-    flag_test(p, hints)
+    flag_test(p, &hints.flags)
         && eq_vars(p).all(|v| {
             bound_before[v as usize]
                 || conds.iter().enumerate().any(|(j, c)| {
                     j != i
-                        && matches!(c, Cond::Pos(q) if !flag_test(q, hints)
+                        && matches!(c, Cond::Pos(q) if !flag_test(q, &hints.flags)
                             && eq_vars(q).any(|w| w == v))
                 })
         })
 }
 
-/// Whether `p` tests a control flag (see [`Hints::flags`]) against a constant: on a
-/// state or impasse pattern, or an acceptable preference, it is never one.
-fn flag_test(p: &Pattern, hints: &Hints) -> bool {
+/// Whether `p` tests one of the control `flags` (see [`Hints::flags`]) against a
+/// constant: on a state or impasse pattern, or an acceptable preference, it is never one.
+pub(crate) fn flag_test(p: &Pattern, flags: &FxSet<Symbol>) -> bool {
     !p.acceptable
         && p.attr
             .iter()
-            .any(|t| matches!(t, Test::Eq(Operand::Const(a)) if hints.flags.contains(a)))
+            .any(|t| matches!(t, Test::Eq(Operand::Const(a)) if flags.contains(a)))
         && p.value
             .iter()
             .any(|t| matches!(t, Test::Eq(Operand::Const(_))))
