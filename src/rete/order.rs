@@ -361,9 +361,10 @@ pub(crate) fn plan(conds: &[Cond], bound_before: &[bool], hints: &Hints) -> Vec<
             }
         }
     }
-    // Tests of a control flag against a constant (`(<ctx> ^state assign_seats)`) go last: the rest of the chain then stays built while
-    // the flag flips, and each flip rebuilds one level instead of every partial match
-    // below it (Miss Manners' `find-seating` rebuilt its whole chain at each phase).
+    // Tests of a control flag against a constant (`(<ctx> ^state assign_seats)`) go
+    // last: the rest of the chain then stays built while the flag flips, and each flip
+    // rebuilds one level instead of every partial match below it (Miss Manners'
+    // `find-seating` rebuilt its whole chain at each phase).
     let mut deferred = Vec::new();
     pos.retain(|&i| {
         let later = deferred_flag_test(conds, i, bound_before, hints);
@@ -816,32 +817,31 @@ mod tests {
         let order = plan(&conds, &bound, &h);
         assert_eq!(order.last(), Some(&1), "{order:?}");
         assert_eq!(order.len(), 5);
-        // A flag test that is the only way to its object is not deferred: it binds it.
+        // A flag test that is the only way to its object is not deferred: it binds it,
+        // and as the cheapest pattern it comes before an unrelated costly one.
         let alone = vec![
             Cond::Pos(pat(v(1), c(st), c(assign))),
-            Cond::Pos(pat(v(1), c(ctx_root), v(2))),
+            Cond::Pos(pat(v(2), c(ctx_root), v(3))),
         ];
         let h = {
             let mut h = hints(&alone);
             h.flags.insert(st);
             h
         };
-        let order = plan(&alone, &bound, &h);
-        assert_eq!(order.len(), 2);
-        assert!(order.contains(&0) && order.contains(&1), "{order:?}");
-        // Two flag tests on one object found by neither: neither is deferred.
+        assert_eq!(plan(&alone, &bound, &h), vec![0, 1]);
+        // Two flag tests on one object found by neither: neither counts on the other to
+        // bind it, so neither is deferred behind the costly pattern.
         let both = vec![
             Cond::Pos(pat(v(1), c(st), c(assign))),
             Cond::Pos(pat(v(1), c(st), c(name))),
+            Cond::Pos(pat(v(2), c(ctx_root), v(3))),
         ];
         let h = {
             let mut h = hints(&both);
             h.flags.insert(st);
             h
         };
-        let mut order = plan(&both, &bound, &h);
-        order.sort_unstable();
-        assert_eq!(order, vec![0, 1]);
+        assert_eq!(plan(&both, &bound, &h).last(), Some(&2));
     }
 
     #[test]
