@@ -89,7 +89,7 @@ pub(crate) enum AlphaTest {
 }
 
 /// What an alpha memory accepts.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
 pub(crate) struct AmemSpec {
     /// Matches acceptable-preference WMEs (and only those) when set.
     pub acceptable: bool,
@@ -147,7 +147,7 @@ impl AmemSpec {
 }
 
 /// An alpha memory.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct Amem {
     /// What it accepts.
     pub spec: AmemSpec,
@@ -170,7 +170,7 @@ pub(crate) struct Amem {
 }
 
 /// One index of an alpha memory: its WMEs bucketed by the fields in `mask`.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct AIndex {
     /// The memory.
     pub amem: u32,

@@ -166,6 +166,28 @@ pub(crate) struct Node {
     pub left_unlinked: bool,
 }
 
+/// What a freed node slot holds (see [`super::store::Slots`]): no node links to it.
+impl Default for Node {
+    fn default() -> Self {
+        Node {
+            kind: Kind::Partner { ncc: NONE },
+            parent: NONE,
+            children: Vec::new(),
+            depth: 0,
+            count: 0,
+            first_bucket: NONE,
+            single: NONE,
+            succ_next: NONE,
+            succ_prev: NONE,
+            linked: false,
+            refs: 0,
+            made: 0,
+            in_subnetwork: false,
+            left_unlinked: false,
+        }
+    }
+}
+
 impl Node {
     /// The join spec of a join or negative node.
     #[inline]
