@@ -34,10 +34,15 @@ impl Wme {
     }
 }
 
-/// Working memory: an arena of WMEs with a free list.
+/// The timetag of a free arena slot.
+const FREE: u64 = 0;
+
+/// Working memory: an arena of WMEs with a free list. A free slot keeps its last WME with
+/// timetag 0 (timetags start at 1), so that reading a live one, which the matcher does in
+/// every join, is an index and nothing more.
 #[derive(Clone, Debug, Default)]
 pub struct WorkingMemory {
-    slots: Vec<Option<Wme>>,
+    slots: Vec<Wme>,
     free: Vec<u32>,
     next_timetag: u64,
     live: usize,
@@ -66,11 +71,11 @@ impl WorkingMemory {
         self.live += 1;
         match self.free.pop() {
             Some(i) => {
-                self.slots[i as usize] = Some(wme);
+                self.slots[i as usize] = wme;
                 WmeId(i)
             }
             None => {
-                self.slots.push(Some(wme));
+                self.slots.push(wme);
                 WmeId(self.slots.len() as u32 - 1)
             }
         }
@@ -79,7 +84,11 @@ impl WorkingMemory {
     /// Remove a WME; returns it, or `None` if it was not there.
     pub fn remove(&mut self, w: WmeId) -> Option<Wme> {
         let slot = self.slots.get_mut(w.0 as usize)?;
-        let wme = slot.take()?;
+        if slot.timetag == FREE {
+            return None;
+        }
+        let wme = *slot;
+        slot.timetag = FREE;
         self.free.push(w.0);
         self.live -= 1;
         Some(wme)
@@ -87,12 +96,18 @@ impl WorkingMemory {
 
     /// The WME at `w`, if it is live.
     pub fn get(&self, w: WmeId) -> Option<&Wme> {
-        self.slots.get(w.0 as usize).and_then(|s| s.as_ref())
+        self.slots
+            .get(w.0 as usize)
+            .filter(|s| s.timetag != FREE)
     }
 
-    /// The WME at `w`. Panics if it is not live: only for indices the caller holds.
+    /// The WME at `w`: only for indices the caller holds (a removed one's slot may hold
+    /// it still, or a newer WME).
+    #[inline]
     pub fn wme(&self, w: WmeId) -> &Wme {
-        self.slots[w.0 as usize].as_ref().expect("live WME")
+        let s = &self.slots[w.0 as usize];
+        debug_assert!(s.timetag != FREE, "a removed WME");
+        s
     }
 
     /// Number of live WMEs.
@@ -110,7 +125,8 @@ impl WorkingMemory {
         self.slots
             .iter()
             .enumerate()
-            .filter_map(|(i, s)| s.as_ref().map(|w| (WmeId(i as u32), w)))
+            .filter(|(_, s)| s.timetag != FREE)
+            .map(|(i, w)| (WmeId(i as u32), w))
     }
 
     /// The timetag the next WME will get.
