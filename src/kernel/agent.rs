@@ -341,6 +341,8 @@ pub struct Agent {
     pub(super) retraction_scratch: Vec<u64>,
     /// Storage reused by each preference phase for the instantiations it fires.
     pub(super) fired_scratch: Vec<u64>,
+    /// One instantiation's preferences while they are asserted (storage kept).
+    pub(super) pref_scratch: Vec<PrefId>,
     /// Marks reused by each decision of a slot with several values: the values wanted,
     /// the values its WMEs already have.
     pub(super) slot_marks: (super::prefs::Marks, super::prefs::Marks),
@@ -450,6 +452,7 @@ impl Agent {
             retractions: Vec::new(),
             retraction_scratch: Vec::new(),
             fired_scratch: Vec::new(),
+            pref_scratch: Vec::new(),
             slot_marks: Default::default(),
             prefs: Vec::new(),
             free_prefs: Vec::new(),
@@ -1639,27 +1642,26 @@ impl Agent {
 
     /// Assert the preferences of newly fired instantiations (o-rejects first).
     pub(super) fn assert_new_preferences(&mut self, fired: &[u64]) {
+        // Each instantiation's list is read once into scratch storage (an instantiation's
+        // preferences do not change once it has fired), not looked up per preference.
+        let mut ids = std::mem::take(&mut self.pref_scratch);
         for k in fired.iter().rev() {
-            let n = self.insts[k].prefs.len();
-            for i in (0..n).rev() {
-                let pid = &self.insts[k].prefs[i];
-                let p = self.pref(*pid).clone();
+            ids.clear();
+            ids.extend_from_slice(&self.insts[k].prefs);
+            for &pid in ids.iter().rev() {
+                let p = self.pref(pid);
                 if p.ty == PrefType::Reject
                     && p.o_supported
+                    && let value = p.value
                     && let Some(s) = self.find_slot(p.id, p.attr)
                 {
-                    {
-                        let all: Vec<PrefId> =
-                            self.slots[s].lists.iter().flatten().copied().collect();
-                        for q in all {
-                            if self.pref(q).value == p.value {
-                                self.remove_pref_from_tm(q);
-                                let qi = self.pref(q).inst;
-                                if qi.is_none()
-                                    || !qi.is_some_and(|i| self.insts.contains_key(&i.0))
-                                {
-                                    self.free_pref(q);
-                                }
+                    let all: Vec<PrefId> = self.slots[s].lists.iter().flatten().copied().collect();
+                    for q in all {
+                        if self.pref(q).value == value {
+                            self.remove_pref_from_tm(q);
+                            let qi = self.pref(q).inst;
+                            if qi.is_none() || !qi.is_some_and(|i| self.insts.contains_key(&i.0)) {
+                                self.free_pref(q);
                             }
                         }
                     }
@@ -1667,9 +1669,9 @@ impl Agent {
             }
         }
         for k in fired.iter().rev() {
-            let n = self.insts[k].prefs.len();
-            for i in (0..n).rev() {
-                let pid = self.insts[k].prefs[i];
+            ids.clear();
+            ids.extend_from_slice(&self.insts[k].prefs);
+            for &pid in ids.iter().rev() {
                 let Some(p) = self.prefs[pid.0 as usize].as_ref() else {
                     continue;
                 };
@@ -1679,6 +1681,7 @@ impl Agent {
                 self.add_pref_to_tm(pid);
             }
         }
+        self.pref_scratch = ids;
     }
 
     // ----- working-memory phase -----

@@ -96,9 +96,7 @@ impl WorkingMemory {
 
     /// The WME at `w`, if it is live.
     pub fn get(&self, w: WmeId) -> Option<&Wme> {
-        self.slots
-            .get(w.0 as usize)
-            .filter(|s| s.timetag != FREE)
+        self.slots.get(w.0 as usize).filter(|s| s.timetag != FREE)
     }
 
     /// The WME at `w`: only for indices the caller holds (a removed one's slot may hold
