@@ -137,3 +137,31 @@ impl WorkingMemory {
         self.slots.len()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn removed_wmes_are_gone_and_their_slots_reused_with_new_timetags() {
+        let mut wm = WorkingMemory::new();
+        let (s, a) = (Symbol::Id(1), Symbol::Str(2));
+        let w1 = wm.add(s, a, Symbol::Int(1), false);
+        let w2 = wm.add(s, a, Symbol::Int(2), true);
+        assert_eq!(wm.wme(w1).timetag, 1);
+        assert_eq!(wm.remove(w1).map(|w| w.value), Some(Symbol::Int(1)));
+        // Gone for every reader but `wme`, which only takes live indices.
+        assert!(wm.get(w1).is_none());
+        assert_eq!(wm.remove(w1), None);
+        assert_eq!(wm.len(), 1);
+        assert_eq!(wm.iter().map(|(w, _)| w).collect::<Vec<_>>(), [w2]);
+        // The slot is reused; the timetag is not.
+        let w3 = wm.add(s, a, Symbol::Int(3), false);
+        assert_eq!(w3, w1);
+        assert_eq!(
+            wm.get(w3).map(|w| (w.value, w.timetag)),
+            Some((Symbol::Int(3), 3))
+        );
+        assert_eq!((wm.len(), wm.capacity(), wm.next_timetag()), (2, 2, 4));
+    }
+}
