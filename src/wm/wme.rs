@@ -40,7 +40,7 @@ const FREE: u64 = 0;
 /// Working memory: an arena of WMEs with a free list. A free slot keeps its last WME with
 /// timetag 0 (timetags start at 1), so that reading a live one, which the matcher does in
 /// every join, is an index and nothing more.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct WorkingMemory {
     slots: Vec<Wme>,
     free: Vec<u32>,
@@ -48,12 +48,20 @@ pub struct WorkingMemory {
     live: usize,
 }
 
+impl Default for WorkingMemory {
+    fn default() -> Self {
+        WorkingMemory::new()
+    }
+}
+
 impl WorkingMemory {
-    /// An empty working memory; the first WME gets timetag 1.
+    /// An empty working memory; the first WME gets timetag 1 (0 marks a free slot).
     pub fn new() -> WorkingMemory {
         WorkingMemory {
+            slots: Vec::new(),
+            free: Vec::new(),
             next_timetag: 1,
-            ..Default::default()
+            live: 0,
         }
     }
 
@@ -144,7 +152,7 @@ mod tests {
 
     #[test]
     fn removed_wmes_are_gone_and_their_slots_reused_with_new_timetags() {
-        let mut wm = WorkingMemory::new();
+        let mut wm = WorkingMemory::default();
         let (s, a) = (Symbol::Id(1), Symbol::Str(2));
         let w1 = wm.add(s, a, Symbol::Int(1), false);
         let w2 = wm.add(s, a, Symbol::Int(2), true);
