@@ -166,7 +166,8 @@ pub(crate) struct Node {
     pub left_unlinked: bool,
 }
 
-/// What a freed node slot holds (see [`super::store::Slots`]): no node links to it.
+/// A node with no links, no memory and no tokens: what a freed slot holds (see
+/// [`super::store::Slots`]; nothing links to it), and the base of a new node.
 impl Default for Node {
     fn default() -> Self {
         Node {

@@ -330,18 +330,11 @@ impl Rete {
         let n = self.nodes.alloc(Node {
             kind,
             parent,
-            children: Vec::new(),
             depth,
-            count: 0,
             first_bucket: single,
             single,
-            succ_next: NONE,
-            succ_prev: NONE,
-            linked: false,
             refs: 1,
-            made: 0,
-            in_subnetwork: false,
-            left_unlinked: false,
+            ..Node::default()
         });
         if child && parent != NONE {
             self.nodes[parent].children.push(n);

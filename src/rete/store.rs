@@ -89,7 +89,7 @@ impl<T> Default for Slots<T> {
     }
 }
 
-impl<T: Default> Slots<T> {
+impl<T> Slots<T> {
     /// Store `x` and return its index.
     pub(crate) fn alloc(&mut self, x: T) -> u32 {
         match self.free.pop() {
@@ -106,8 +106,11 @@ impl<T: Default> Slots<T> {
         }
     }
 
-    /// Drop the record at `i` and give its slot back.
-    pub(crate) fn free(&mut self, i: u32) -> Option<T> {
+    /// Drop the record at `i` and give its slot back (a default record stands in).
+    pub(crate) fn free(&mut self, i: u32) -> Option<T>
+    where
+        T: Default,
+    {
         let live = self.live.get_mut(i as usize)?;
         if !*live {
             return None;
@@ -116,9 +119,7 @@ impl<T: Default> Slots<T> {
         self.free.push(i);
         Some(std::mem::take(&mut self.items[i as usize]))
     }
-}
 
-impl<T> Slots<T> {
     /// The record at `i`, if live.
     pub(crate) fn get(&self, i: u32) -> Option<&T> {
         self.live
