@@ -143,6 +143,18 @@ pub(super) struct Inst {
 /// The evaluated fields of a preference an action makes: id, attribute, value, referent.
 type MadePref = (Symbol, Symbol, Symbol, Option<Symbol>);
 
+/// An action field's value when it is a constant or a bound variable (most are); `None`
+/// when it needs [`Agent::eval`] (an unbound variable names a new identifier, a function
+/// is called).
+#[inline(always)]
+fn known_value(v: &RhsValue, b: &[Option<Symbol>]) -> Option<Symbol> {
+    match v {
+        RhsValue::Const(c) => Some(*c),
+        RhsValue::Var(x) => b[*x as usize],
+        RhsValue::Call(..) => None,
+    }
+}
+
 /// The production of each matcher rule. The matcher numbers rules densely from 0, so a
 /// vector (probed per match change and per firing) stands in for a hash map.
 #[derive(Debug, Default)]
@@ -343,6 +355,12 @@ pub struct Agent {
     pub(super) fired_scratch: Vec<u64>,
     /// One instantiation's preferences while they are asserted (storage kept).
     pub(super) pref_scratch: Vec<PrefId>,
+    /// The preferences of a slot an o-reject passes over (storage kept).
+    reject_scratch: Vec<PrefId>,
+    /// The preferences of a substate instantiation while its results are found.
+    learn_scratch: Vec<PrefId>,
+    /// The records `release_record` frees in turn (storage kept).
+    pub(super) release_scratch: Vec<u64>,
     /// Marks reused by each decision of a slot with several values: the values wanted,
     /// the values its WMEs already have.
     pub(super) slot_marks: (super::prefs::Marks, super::prefs::Marks),
@@ -453,6 +471,9 @@ impl Agent {
             retraction_scratch: Vec::new(),
             fired_scratch: Vec::new(),
             pref_scratch: Vec::new(),
+            reject_scratch: Vec::new(),
+            learn_scratch: Vec::new(),
+            release_scratch: Vec::new(),
             slot_marks: Default::default(),
             prefs: Vec::new(),
             free_prefs: Vec::new(),
@@ -1043,8 +1064,8 @@ impl Agent {
                         self.pending.take(pos);
                     } else {
                         let k = Self::match_key(id);
-                        if self.insts.contains_key(&k) {
-                            let level = self.retraction_level(k);
+                        if let Some(i) = self.insts.get(&k) {
+                            let level = self.retraction_level_of(i);
                             self.retractions.push((k, level));
                         }
                     }
@@ -1057,7 +1078,11 @@ impl Agent {
     /// The goal level an instantiation's retraction belongs to: its state's, or 0 (Soar's
     /// nil-goal retractions) when that state is gone.
     pub(super) fn retraction_level(&self, k: u64) -> u32 {
-        let i = &self.insts[&k];
+        self.retraction_level_of(&self.insts[&k])
+    }
+
+    /// [`Agent::retraction_level`] of an instantiation at hand.
+    fn retraction_level_of(&self, i: &Inst) -> u32 {
         match self.goals.get(i.level as usize - 1) {
             Some(g) if g.id == i.goal => i.level,
             _ => 0,
@@ -1093,45 +1118,39 @@ impl Agent {
             return false;
         }
         let _ = rule;
-        let bound = |v: &RhsValue| match v {
-            RhsValue::Var(x) => p.binding(*x, &token.wmes, &self.wm),
-            RhsValue::Const(c) => Some(*c),
-            RhsValue::Call(..) => None,
+        let (wmes, wm) = (&token.wmes[..], &self.wm);
+        // An operator proposed for a state: i-support.
+        if p.proposes_on
+            .iter()
+            .any(|s| s.value(wmes, wm).is_some_and(|v| self.syms.is_goal(v)))
+        {
+            return false;
+        }
+        let (mut lowest, mut lowest_level, mut tests_operator) = (None, 0, false);
+        for w in wmes {
+            let w = wm.wme(*w);
+            tests_operator |= w.attr == self.known.operator && !w.acceptable;
+            if self.syms.is_goal(w.id) {
+                let l = self.level_of(w.id);
+                if lowest.is_none() || l > lowest_level {
+                    (lowest, lowest_level) = (Some(w.id), l);
+                }
+            }
+        }
+        let Some(lowest) = lowest.filter(|_| tests_operator) else {
+            return false;
         };
-        for a in &p.actions {
-            if let Action::Make {
-                id,
-                attr: RhsValue::Const(at),
-                pref: PrefType::Acceptable,
-                ..
-            } = a
-                && *at == self.known.operator
-                && let Some(s) = bound(id)
-                && self.syms.is_goal(s)
-            {
-                return false;
-            }
-        }
-        let mut lowest: Option<Symbol> = None;
-        for w in token.wmes.iter() {
-            let id = self.wm.wme(*w).id;
-            if self.syms.is_goal(id) && lowest.is_none_or(|l| self.level_of(id) > self.level_of(l))
-            {
-                lowest = Some(id);
-            }
-        }
-        let Some(lowest) = lowest else { return false };
         let (mut o, mut op_elab) = (false, false);
-        for w in token.wmes.iter() {
-            let w = self.wm.wme(*w);
+        for w in wmes {
+            let w = wm.wme(*w);
             if w.attr == self.known.operator && !w.acceptable && w.id == lowest {
-                for a in &p.actions {
-                    if let Action::Make { id, .. } = a {
-                        if bound(id) == Some(w.value) {
-                            op_elab = true;
-                        } else {
-                            o = true;
-                        }
+                // Each action's identifier against the selected operator (the actions'
+                // identifiers without repeats: the verdict is the same).
+                for s in p.action_ids.iter() {
+                    if s.value(wmes, wm) == Some(w.value) {
+                        op_elab = true;
+                    } else {
+                        o = true;
                     }
                 }
             }
@@ -1231,8 +1250,12 @@ impl Agent {
                     referent,
                 } => {
                     let r = (|| -> Result<Option<MadePref>, String> {
-                        let Some(idv) = self.eval(id, &mut b, &prod.letters, p.level, &mut out)?
-                        else {
+                        // Most fields are a constant or a bound variable: read at once,
+                        // the rest (new identifiers, function calls) evaluated.
+                        let Some(idv) = (match known_value(id, &b) {
+                            Some(v) => Some(v),
+                            None => self.eval(id, &mut b, &prod.letters, p.level, &mut out)?,
+                        }) else {
                             return Ok(None);
                         };
                         if !idv.is_id() {
@@ -1242,16 +1265,23 @@ impl Agent {
                             ));
                         }
                         let lvl = self.level_of(idv);
-                        let Some(at) = self.eval(attr, &mut b, &prod.letters, lvl, &mut out)?
-                        else {
+                        let Some(at) = (match known_value(attr, &b) {
+                            Some(v) => Some(v),
+                            None => self.eval(attr, &mut b, &prod.letters, lvl, &mut out)?,
+                        }) else {
                             return Ok(None);
                         };
-                        let Some(val) = self.eval(value, &mut b, &prod.letters, lvl, &mut out)?
-                        else {
+                        let Some(val) = (match known_value(value, &b) {
+                            Some(v) => Some(v),
+                            None => self.eval(value, &mut b, &prod.letters, lvl, &mut out)?,
+                        }) else {
                             return Ok(None);
                         };
                         let rf = match referent {
-                            Some(r) => self.eval(r, &mut b, &prod.letters, lvl, &mut out)?,
+                            Some(r) => match known_value(r, &b) {
+                                Some(v) => Some(v),
+                                None => self.eval(r, &mut b, &prod.letters, lvl, &mut out)?,
+                            },
                             None => None,
                         };
                         Ok(Some((idv, at, val, rf)))
@@ -1338,8 +1368,12 @@ impl Agent {
         );
         if level > 1 {
             // Results, and bottom-up: a justification below the top returns its own.
-            let made = self.insts[&key].prefs.clone();
+            // A copy to read while `learn` changes the agent (storage kept).
+            let mut made = std::mem::take(&mut self.learn_scratch);
+            made.clear();
+            made.extend_from_slice(&self.insts[&key].prefs);
             let mut j = self.learn(key, level, &made);
+            self.learn_scratch = made;
             self.drop_record_if_unused(key);
             while let Some(k) = j {
                 self.new_justifications.push(k);
@@ -1523,42 +1557,53 @@ impl Agent {
     }
 
     pub(super) fn add_pref_to_tm(&mut self, pid: PrefId) -> bool {
-        let p = self.pref(pid).clone();
-        let s = self.slot_for(p.id, p.attr);
-        if p.o_supported && p.level == 1 && p.ty == PrefType::Acceptable && !self.slots[s].context {
+        // The fields needed, not a copy of the whole preference.
+        let p = self.pref(pid);
+        let (ty, id, attr, value, referent, level, o_supported, production) = (
+            p.ty,
+            p.id,
+            p.attr,
+            p.value,
+            p.referent,
+            p.level,
+            p.o_supported,
+            p.production,
+        );
+        let s = self.slot_for(id, attr);
+        if o_supported && level == 1 && ty == PrefType::Acceptable && !self.slots[s].context {
             let dup = self.slots[s].of(PrefType::Acceptable).iter().any(|q| {
                 let q = self.pref(*q);
-                q.value == p.value && q.o_supported && q.level == 1
+                q.value == value && q.o_supported && q.level == 1
             });
             if dup {
                 return false;
             }
         }
-        let list = self.slots[s].lists.get(p.ty);
+        let list = self.slots[s].lists.get(ty);
         let pos = list
             .iter()
-            .position(|q| self.pref(*q).level >= p.level)
+            .position(|q| self.pref(*q).level >= level)
             .unwrap_or(list.len());
-        self.slots[s].lists.get_mut(p.ty).insert(pos, pid);
-        if !self.slots[s].context && matches!(p.ty, PrefType::Acceptable | PrefType::Reject) {
-            self.slots[s].note_changed_value(p.value);
+        self.slots[s].lists.get_mut(ty).insert(pos, pid);
+        if !self.slots[s].context && matches!(ty, PrefType::Acceptable | PrefType::Reject) {
+            self.slots[s].note_changed_value(value);
         }
         let q = self.prefs[pid.0 as usize].as_mut().expect("live");
         q.in_tm = true;
         q.slot = s as u32;
-        if p.level >= 2 {
-            self.note_level_pref(p.level, pid);
+        if level >= 2 {
+            self.note_level_pref(level, pid);
         }
         self.mark_changed(s);
-        self.link_added(Some(p.id), p.value);
-        if let Some(r) = p.referent {
-            self.link_added(Some(p.id), r);
+        self.link_added(Some(id), value);
+        if let Some(r) = referent {
+            self.link_added(Some(id), r);
         }
         if self.tracer.wants(5) {
             let e = Event::Preference {
                 add: true,
                 text: self.pref_text(pid),
-                production: self.prod_name(p.production),
+                production: self.prod_name(production),
             };
             self.tracer.emit(&e);
         }
@@ -1601,24 +1646,35 @@ impl Agent {
     }
 
     pub(super) fn remove_pref_from_tm(&mut self, pid: PrefId) {
-        let p = self.pref(pid).clone();
-        let s = p.slot as usize;
-        debug_assert!(self.slots[s].id == p.id && self.slots[s].attr == p.attr);
-        self.slots[s].lists.get_mut(p.ty).remove(pid);
-        if !self.slots[s].context && matches!(p.ty, PrefType::Acceptable | PrefType::Reject) {
-            self.slots[s].note_changed_value(p.value);
+        // The fields needed, not a copy of the whole preference.
+        let p = self.prefs[pid.0 as usize]
+            .as_mut()
+            .expect("live preference");
+        p.in_tm = false;
+        let (s, ty, id, attr, value, referent, production) = (
+            p.slot as usize,
+            p.ty,
+            p.id,
+            p.attr,
+            p.value,
+            p.referent,
+            p.production,
+        );
+        debug_assert!(self.slots[s].id == id && self.slots[s].attr == attr);
+        self.slots[s].lists.get_mut(ty).remove(pid);
+        if !self.slots[s].context && matches!(ty, PrefType::Acceptable | PrefType::Reject) {
+            self.slots[s].note_changed_value(value);
         }
         self.mark_changed(s);
-        self.prefs[pid.0 as usize].as_mut().expect("live").in_tm = false;
-        self.link_removed(Some(p.id), p.value);
-        if let Some(r) = p.referent {
-            self.link_removed(Some(p.id), r);
+        self.link_removed(Some(id), value);
+        if let Some(r) = referent {
+            self.link_removed(Some(id), r);
         }
         if self.tracer.wants(5) {
             let e = Event::Preference {
                 add: false,
                 text: self.pref_text(pid),
-                production: self.prod_name(p.production),
+                production: self.prod_name(production),
             };
             self.tracer.emit(&e);
         }
@@ -1655,8 +1711,10 @@ impl Agent {
                     && let value = p.value
                     && let Some(s) = self.find_slot(p.id, p.attr)
                 {
-                    let all: Vec<PrefId> = self.slots[s].lists.iter().flatten().copied().collect();
-                    for q in all {
+                    let mut all = std::mem::take(&mut self.reject_scratch);
+                    all.clear();
+                    all.extend(self.slots[s].lists.iter().flatten().copied());
+                    for &q in &all {
                         if self.pref(q).value == value {
                             self.remove_pref_from_tm(q);
                             let qi = self.pref(q).inst;
@@ -1665,6 +1723,7 @@ impl Agent {
                             }
                         }
                     }
+                    self.reject_scratch = all;
                 }
             }
         }
@@ -1867,6 +1926,9 @@ impl Agent {
     }
 
     pub(super) fn sync_acceptable_wmes(&mut self, s: usize) {
+        if self.sync_one_acceptable_wme(s) {
+            return;
+        }
         // A state can have hundreds of proposed operators (Manners), and this runs each
         // elaboration cycle its slot changes: membership by marks, not hashing; the lists
         // are scratch storage kept between calls (most calls change one or two values).
@@ -1901,17 +1963,7 @@ impl Agent {
         // What is wanted and not there yet, in preference order.
         wanted.retain(|v| !have.contains(*v));
         for &(v, w) in &gone {
-            // Losing the acceptable preference of the selected operator removes it at once.
-            if self.slots[s].wmes.first().is_some_and(|(x, _)| *x == v) {
-                let id = self.slots[s].id;
-                self.remove_operator(s);
-                if let Some(g) = self.goals.iter().position(|g| g.id == id)
-                    && g + 1 < self.goals.len()
-                {
-                    self.remove_goals_from(g + 1);
-                }
-            }
-            self.wm_remove(w);
+            self.acceptable_wme_gone(s, v, w);
         }
         if !wanted.is_empty() {
             let (id, attr) = (self.slots[s].id, self.slots[s].attr);
@@ -1925,6 +1977,49 @@ impl Agent {
             list.splice(0..0, gone.drain(..).rev());
         }
         self.sync_scratch = (wanted, gone);
+    }
+
+    /// [`Agent::sync_acceptable_wmes`] for the common operator slot: at most one
+    /// acceptable or required value and at most one acceptable-preference WME (one
+    /// operator proposed at a time). Does what the general path would, without the
+    /// marks and lists; says whether it applied.
+    fn sync_one_acceptable_wme(&mut self, s: usize) -> bool {
+        let slot = &self.slots[s];
+        let (req, acc) = (slot.of(PrefType::Require), slot.of(PrefType::Acceptable));
+        if req.len() + acc.len() > 1 || slot.acceptable_wmes.len() > 1 {
+            return false;
+        }
+        let wanted = req.first().or(acc.first()).map(|p| self.pref(*p).value);
+        let have = slot.acceptable_wmes.first().copied();
+        if let Some((v, w)) = have {
+            if wanted == Some(v) {
+                return true;
+            }
+            self.slots[s].acceptable_wmes.clear();
+            self.acceptable_wme_gone(s, v, w);
+        }
+        if let Some(v) = wanted {
+            let (id, attr) = (self.slots[s].id, self.slots[s].attr);
+            let w = self.wm_add(id, attr, v, true);
+            self.slots[s].acceptable_wmes.push((v, w));
+        }
+        true
+    }
+
+    /// Operator slot `s` lost its acceptable-preference WME `w` for `v` (already off the
+    /// slot's list): remove it, and first the selected operator if it is `v` (losing its
+    /// acceptable preference removes it at once), with the goals below.
+    fn acceptable_wme_gone(&mut self, s: usize, v: Symbol, w: WmeId) {
+        if self.slots[s].wmes.first().is_some_and(|(x, _)| *x == v) {
+            let id = self.slots[s].id;
+            self.remove_operator(s);
+            if let Some(g) = self.goals.iter().position(|g| g.id == id)
+                && g + 1 < self.goals.len()
+            {
+                self.remove_goals_from(g + 1);
+            }
+        }
+        self.wm_remove(w);
     }
 
     pub(super) fn remove_operator(&mut self, s: usize) {

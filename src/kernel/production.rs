@@ -149,6 +149,37 @@ pub struct Production {
     /// position in the token, field 0–2, variable), so a firing's bindings are a few
     /// loads instead of a walk over every test.
     pub binders: Box<[(u16, u8, Var)]>,
+    /// Where the identifiers of the `Make` actions come from, without repeats: what Soar's
+    /// support rule compares with the selected operator (see `Agent::classify`), looked
+    /// up once here instead of per match.
+    pub action_ids: Box<[IdSource]>,
+    /// The identifiers of the acceptable `^operator` preferences the actions make: an
+    /// instantiation proposing an operator for a state is i-supported.
+    pub proposes_on: Box<[IdSource]>,
+}
+
+/// Where an action's identifier comes from, for a match at hand.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IdSource {
+    /// A constant.
+    Const(Symbol),
+    /// Field `1` of the token's WME at position `0` (the variable's first binder).
+    Bound(u16, u8),
+    /// A variable the left-hand side does not bind (a new identifier) or a function
+    /// call: not a symbol of the match.
+    Unknown,
+}
+
+impl IdSource {
+    /// Its value for the match `wmes` (`None` for [`IdSource::Unknown`]).
+    #[inline]
+    pub fn value(self, wmes: &[crate::wm::WmeId], wm: &crate::wm::WorkingMemory) -> Option<Symbol> {
+        match self {
+            IdSource::Const(c) => Some(c),
+            IdSource::Bound(p, f) => Some(wm.wme(wmes[p as usize]).field(f)),
+            IdSource::Unknown => None,
+        }
+    }
 }
 
 impl Production {
@@ -178,19 +209,6 @@ impl Production {
             let w = wm.wme(wmes[p as usize]);
             b[v as usize] = Some(w.field(f));
         }
-    }
-
-    /// The value the match `wmes` binds variable `x` to (`None` if the left-hand side
-    /// does not bind it): one variable without building all the bindings.
-    pub fn binding(
-        &self,
-        x: Var,
-        wmes: &[crate::wm::WmeId],
-        wm: &crate::wm::WorkingMemory,
-    ) -> Option<Symbol> {
-        let &(p, f, _) = self.binders.iter().find(|b| b.2 == x)?;
-        let w = wm.wme(wmes[p as usize]);
-        Some(w.field(f))
     }
 }
 
@@ -381,7 +399,33 @@ impl Production {
                 }
             }
         }
+        let source = |v: &RhsValue| match v {
+            RhsValue::Const(c) => IdSource::Const(*c),
+            RhsValue::Var(x) => binders
+                .iter()
+                .find(|b| b.2 == *x)
+                .map_or(IdSource::Unknown, |&(p, f, _)| IdSource::Bound(p, f)),
+            RhsValue::Call(..) => IdSource::Unknown,
+        };
+        let (mut action_ids, mut proposes_on) = (Vec::new(), Vec::new());
+        for a in &actions {
+            let Action::Make { id, attr, pref, .. } = a else {
+                continue;
+            };
+            let src = source(id);
+            if !action_ids.contains(&src) {
+                action_ids.push(src);
+            }
+            if *pref == PrefType::Acceptable
+                && *attr == RhsValue::Const(operator)
+                && !proposes_on.contains(&src)
+            {
+                proposes_on.push(src);
+            }
+        }
         Ok(Production {
+            action_ids: action_ids.into_boxed_slice(),
+            proposes_on: proposes_on.into_boxed_slice(),
             binders: binders.into_boxed_slice(),
             may_test_operator,
             name: p.name.clone(),

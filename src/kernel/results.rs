@@ -226,7 +226,11 @@ impl Agent {
 
     /// Drop one reference to a record, freeing it (and what only it held) at zero.
     pub(super) fn release_record(&mut self, key: u64) {
-        let mut stack = vec![key];
+        // The records freed in turn; storage kept (a retraction at a substate comes here
+        // once per preference).
+        let mut stack = std::mem::take(&mut self.release_scratch);
+        stack.clear();
+        stack.push(key);
         while let Some(k) = stack.pop() {
             let Some(r) = self.records.get_mut(&k) else {
                 continue;
@@ -237,6 +241,7 @@ impl Agent {
                 stack.extend(r.conds.iter().filter_map(|c| c.trace));
             }
         }
+        self.release_scratch = stack;
     }
 
     /// Free a record nothing points at (an instantiation that made no preference).
