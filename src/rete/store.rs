@@ -13,6 +13,12 @@ pub(crate) const NONE: u32 = u32::MAX;
 
 /// A pool of plain records with a free list. Freed slots keep stale data until reused;
 /// callers only follow indices they hold.
+///
+/// Indexing checks the bound only with debug assertions on (debug builds, and CI's test
+/// run): every index a caller holds was returned by `alloc` of this pool, a pool never
+/// shrinks (no operation here removes slots), and [`NONE`] is tested before it is used
+/// as an index, so every index is in bounds. The matcher indexes its pools on every step
+/// of a join; the checks were 4–10 % of the kernel benchmarks' instructions.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Pool<T: Copy> {
     items: Vec<T>,
@@ -56,14 +62,18 @@ impl<T: Copy> std::ops::Index<u32> for Pool<T> {
     type Output = T;
     #[inline]
     fn index(&self, i: u32) -> &T {
-        &self.items[i as usize]
+        debug_assert!((i as usize) < self.items.len(), "index {i} out of the pool");
+        // SAFETY: `i` came from `alloc` and the pool never shrinks (see `Pool`).
+        unsafe { self.items.get_unchecked(i as usize) }
     }
 }
 
 impl<T: Copy> std::ops::IndexMut<u32> for Pool<T> {
     #[inline]
     fn index_mut(&mut self, i: u32) -> &mut T {
-        &mut self.items[i as usize]
+        debug_assert!((i as usize) < self.items.len(), "index {i} out of the pool");
+        // SAFETY: `i` came from `alloc` and the pool never shrinks (see `Pool`).
+        unsafe { self.items.get_unchecked_mut(i as usize) }
     }
 }
 
@@ -71,7 +81,8 @@ impl<T: Copy> std::ops::IndexMut<u32> for Pool<T> {
 /// default record (its heap data dropped) until reused, and is marked dead for `get` and
 /// `iter`; indexing does not look at the mark. Nothing links to a freed record, and an
 /// `Option` per slot cost a check on every access to a node in the hot paths (2–5 % of
-/// the kernel benchmarks' instructions).
+/// the kernel benchmarks' instructions). Indexing checks neither the mark nor the bound
+/// without debug assertions, for the reasons given at [`Pool`].
 #[derive(Clone, Debug)]
 pub(crate) struct Slots<T> {
     items: Vec<T>,
@@ -149,7 +160,8 @@ impl<T> std::ops::Index<u32> for Slots<T> {
     #[inline]
     fn index(&self, i: u32) -> &T {
         debug_assert!(self.live[i as usize], "a freed slot");
-        &self.items[i as usize]
+        // SAFETY: `i` came from `alloc` and the slots never shrink (see `Pool`).
+        unsafe { self.items.get_unchecked(i as usize) }
     }
 }
 
@@ -157,7 +169,8 @@ impl<T> std::ops::IndexMut<u32> for Slots<T> {
     #[inline]
     fn index_mut(&mut self, i: u32) -> &mut T {
         debug_assert!(self.live[i as usize], "a freed slot");
-        &mut self.items[i as usize]
+        // SAFETY: `i` came from `alloc` and the slots never shrink (see `Pool`).
+        unsafe { self.items.get_unchecked_mut(i as usize) }
     }
 }
 
