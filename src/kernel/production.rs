@@ -163,7 +163,8 @@ pub struct Production {
 pub enum IdSource {
     /// A constant.
     Const(Symbol),
-    /// Field `1` of the token's WME at position `0` (the variable's first binder).
+    /// Where a variable the left-hand side binds is first bound: the token's WME at
+    /// position `.0`, field `.1` (0 id, 1 attribute, 2 value).
     Bound(u16, u8),
     /// A variable the left-hand side does not bind (a new identifier) or a function
     /// call: not a symbol of the match.
