@@ -41,14 +41,11 @@ fn run(rules: &str) -> Agent {
     let op = a
         .selected_operator(1)
         .expect("an operator after two decisions");
-    let name = a.syms.str("name");
-    let names: Vec<String> = a
-        .children(op)
-        .into_iter()
-        .filter(|c| c.0 == name)
-        .map(|c| a.syms.display(c.1).to_string())
-        .collect();
-    assert_eq!(names, ["rest"], "the second decision selects rest");
+    assert_eq!(
+        values(&a, op, "name"),
+        ["rest"],
+        "the second decision selects rest"
+    );
     a
 }
 

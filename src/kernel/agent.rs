@@ -144,8 +144,8 @@ pub(super) struct Inst {
 type MadePref = (Symbol, Symbol, Symbol, Option<Symbol>);
 
 /// An action field's value when it is a constant or a bound variable (most are); `None`
-/// when it needs [`Agent::eval`] (an unbound variable names a new identifier, a function
-/// is called).
+/// when it needs [`Agent::eval_made`] (an unbound variable names a new identifier, a
+/// function is called).
 #[inline(always)]
 fn known_value(v: &RhsValue, b: &[Option<Symbol>]) -> Option<Symbol> {
     match v {
@@ -1050,7 +1050,7 @@ impl Agent {
                         continue;
                     };
                     let level = self.match_level(&token.wmes);
-                    let o = self.classify(prod, rule, &token);
+                    let o = self.classify(prod, &token);
                     self.pending.push(Pending {
                         rule,
                         token: token.wmes,
@@ -1107,7 +1107,7 @@ impl Agent {
     }
 
     /// Soar 9.6's support rule for an instantiation (`calculate_support_for_instantiation_preferences`).
-    pub(super) fn classify(&self, prod: usize, rule: RuleId, token: &Token) -> bool {
+    pub(super) fn classify(&self, prod: usize, token: &Token) -> bool {
         let p = self.prods[prod].as_ref().expect("live production");
         match p.support {
             DeclaredSupport::O => return true,
@@ -1117,7 +1117,6 @@ impl Agent {
         if !p.may_test_operator {
             return false;
         }
-        let _ = rule;
         let (wmes, wm) = (&token.wmes[..], &self.wm);
         // An operator proposed for a state: i-support.
         if p.proposes_on
@@ -1160,9 +1159,9 @@ impl Agent {
 
     // ----- firing -----
 
-    /// The value of an action field. Inline: most fields are a constant or a bound
-    /// variable; a function call is evaluated out of line (`eval_call`).
-    #[inline]
+    /// The value of an action field. Most fields are a constant or a bound variable,
+    /// read here inline; a new identifier or a function call is made out of line.
+    #[inline(always)]
     pub(super) fn eval(
         &mut self,
         v: &RhsValue,
@@ -1171,17 +1170,31 @@ impl Agent {
         level: u32,
         out: &mut String,
     ) -> Result<Option<Symbol>, String> {
+        match known_value(v, b) {
+            Some(s) => Ok(Some(s)),
+            None => self.eval_made(v, b, letters, level, out),
+        }
+    }
+
+    /// [`Agent::eval`] of a field that is neither a constant nor a bound variable: an
+    /// unbound variable names a new identifier, a call is evaluated.
+    #[inline(never)]
+    fn eval_made(
+        &mut self,
+        v: &RhsValue,
+        b: &mut [Option<Symbol>],
+        letters: &[char],
+        level: u32,
+        out: &mut String,
+    ) -> Result<Option<Symbol>, String> {
         Ok(match v {
-            RhsValue::Const(c) => Some(*c),
-            RhsValue::Var(x) => match b[*x as usize] {
-                Some(s) => Some(s),
-                None => {
-                    let s = self.new_id(letters[*x as usize], level.max(1));
-                    b[*x as usize] = Some(s);
-                    Some(s)
-                }
-            },
+            RhsValue::Var(x) => {
+                let s = self.new_id(letters[*x as usize], level.max(1));
+                b[*x as usize] = Some(s);
+                Some(s)
+            }
             RhsValue::Call(name, args) => self.eval_call(name, args, b, letters, level, out)?,
+            RhsValue::Const(c) => Some(*c),
         })
     }
 
@@ -1250,12 +1263,8 @@ impl Agent {
                     referent,
                 } => {
                     let r = (|| -> Result<Option<MadePref>, String> {
-                        // Most fields are a constant or a bound variable: read at once,
-                        // the rest (new identifiers, function calls) evaluated.
-                        let Some(idv) = (match known_value(id, &b) {
-                            Some(v) => Some(v),
-                            None => self.eval(id, &mut b, &prod.letters, p.level, &mut out)?,
-                        }) else {
+                        let Some(idv) = self.eval(id, &mut b, &prod.letters, p.level, &mut out)?
+                        else {
                             return Ok(None);
                         };
                         if !idv.is_id() {
@@ -1265,23 +1274,16 @@ impl Agent {
                             ));
                         }
                         let lvl = self.level_of(idv);
-                        let Some(at) = (match known_value(attr, &b) {
-                            Some(v) => Some(v),
-                            None => self.eval(attr, &mut b, &prod.letters, lvl, &mut out)?,
-                        }) else {
+                        let Some(at) = self.eval(attr, &mut b, &prod.letters, lvl, &mut out)?
+                        else {
                             return Ok(None);
                         };
-                        let Some(val) = (match known_value(value, &b) {
-                            Some(v) => Some(v),
-                            None => self.eval(value, &mut b, &prod.letters, lvl, &mut out)?,
-                        }) else {
+                        let Some(val) = self.eval(value, &mut b, &prod.letters, lvl, &mut out)?
+                        else {
                             return Ok(None);
                         };
                         let rf = match referent {
-                            Some(r) => match known_value(r, &b) {
-                                Some(v) => Some(v),
-                                None => self.eval(r, &mut b, &prod.letters, lvl, &mut out)?,
-                            },
+                            Some(r) => self.eval(r, &mut b, &prod.letters, lvl, &mut out)?,
                             None => None,
                         };
                         Ok(Some((idv, at, val, rf)))
