@@ -11,7 +11,7 @@
 use super::exploration::Exploration;
 pub(super) use super::pending::Pending;
 use super::pending::PendingQueue;
-use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, non_context_values};
+use super::prefs::{ImpasseKind, InstId, Pref, PrefId, Slot, SlotWmes, non_context_values};
 use super::production::{Action, DeclaredSupport, PrefType, Production, ProductionError, RhsValue};
 use super::rhs::{self, FnCtx, Halt};
 use crate::lang::ast;
@@ -944,6 +944,11 @@ impl Agent {
     /// dependency set of a state, remove that state and all below it (Soar's
     /// `gds_invalid_so_remove_goal`), and have the state above decide again.
     pub(super) fn gds_check_removal(&mut self, w: WmeId) {
+        // Without a substate's dependency set there is nothing to check (and the WME,
+        // often long out of cache, need not be read).
+        if !self.goals.iter().skip(1).any(|g| g.gds.is_some()) {
+            return;
+        }
         let Some(wme) = self.wm.get(w) else { return };
         let tt = wme.timetag;
         let Some(g) = (1..self.goals.len())
@@ -1309,7 +1314,7 @@ impl Agent {
                                 o_supported: p.o,
                                 inst: Some(InstId(key)),
                                 level,
-                                production: prod_idx,
+                                production: prod_idx as u32,
                                 in_tm: false,
                                 slot: u32::MAX,
                                 origin: (p.level > 1).then_some(key),
@@ -1569,7 +1574,7 @@ impl Agent {
             p.referent,
             p.level,
             p.o_supported,
-            p.production,
+            p.production as usize,
         );
         let s = self.slot_for(id, attr);
         if o_supported && level == 1 && ty == PrefType::Acceptable && !self.slots[s].context {
@@ -1586,7 +1591,7 @@ impl Agent {
             .iter()
             .position(|q| self.pref(*q).level >= level)
             .unwrap_or(list.len());
-        self.slots[s].lists.get_mut(ty).insert(pos, pid);
+        self.slots[s].lists.insert(ty, pos, pid);
         if !self.slots[s].context && matches!(ty, PrefType::Acceptable | PrefType::Reject) {
             self.slots[s].note_changed_value(value);
         }
@@ -1660,10 +1665,10 @@ impl Agent {
             p.attr,
             p.value,
             p.referent,
-            p.production,
+            p.production as usize,
         );
         debug_assert!(self.slots[s].id == id && self.slots[s].attr == attr);
-        self.slots[s].lists.get_mut(ty).remove(pid);
+        self.slots[s].lists.remove(ty, pid);
         if !self.slots[s].context && matches!(ty, PrefType::Acceptable | PrefType::Reject) {
             self.slots[s].note_changed_value(value);
         }
@@ -1784,7 +1789,7 @@ impl Agent {
                 wanted_set.insert(*v);
             }
             let existing = std::mem::take(&mut self.slots[s].wmes);
-            let mut kept = Vec::with_capacity(existing.len().max(wanted.len()));
+            let mut kept = SlotWmes::with_capacity(existing.len().max(wanted.len()));
             let mut gone = Vec::new();
             for (v, w) in existing {
                 if wanted_set.contains(v) {
@@ -1799,7 +1804,7 @@ impl Agent {
                 self.wm_remove(w);
             }
             let (id, attr) = (self.slots[s].id, self.slots[s].attr);
-            let mut added: Vec<(Symbol, WmeId)> = Vec::new();
+            let mut added = SlotWmes::new();
             for (v, cand) in wanted {
                 if !have.contains(v) {
                     let w = self.wm_add(id, attr, v, false);
@@ -1893,7 +1898,7 @@ impl Agent {
             self.gds_for_new_wme(s, cand);
         }
         // New values go in front, the newest first, as in the general path.
-        wmes.splice(0..0, made.into_iter().rev());
+        wmes.insert_many(0, made.into_iter().rev());
         self.slots[s].wmes = wmes;
     }
 

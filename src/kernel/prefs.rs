@@ -7,6 +7,8 @@
 
 use super::production::PrefType;
 use crate::wm::{Symbol, WmeId};
+use smallvec::SmallVec;
+use thin_vec::ThinVec;
 
 /// A preference's handle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -47,7 +49,7 @@ impl PrefList {
 
     /// Take `pid` out; whether it was there.
     pub fn remove(&mut self, pid: PrefId) -> bool {
-        let v = &self.0;
+        let v: &[PrefId] = &self.0;
         // Look from both ends at once: a retraction usually takes one of the newest or
         // one of the oldest.
         let (mut i, mut j) = (0usize, v.len());
@@ -88,10 +90,13 @@ impl<'a> IntoIterator for &'a PrefList {
 /// other eleven types sit behind one allocation made when the slot first gets one of
 /// them (kept when the slot is reused). With all twelve inline a slot was 400 bytes, and
 /// Manners 128 spent a tenth of its time waiting for slots to come from memory.
+/// How many preferences the other lists hold is counted, so that asking whether a slot is
+/// empty, or emptying it, does not read the eleven lists.
 #[derive(Clone, Debug, Default)]
 pub struct PrefLists {
     acceptable: PrefList,
     others: Option<Box<[PrefList; PrefType::COUNT - 1]>>,
+    in_others: u32,
 }
 
 impl PrefLists {
@@ -105,12 +110,29 @@ impl PrefLists {
         }
     }
 
-    /// The list of type `t`, to change.
+    /// Put `pid` at position `pos` (in Soar's order) of the list of type `t`.
     #[inline]
-    pub fn get_mut(&mut self, t: PrefType) -> &mut PrefList {
+    pub fn insert(&mut self, t: PrefType, pos: usize, pid: PrefId) {
         match t.index() {
-            0 => &mut self.acceptable,
-            i => &mut self.others.get_or_insert_with(Default::default)[i - 1],
+            0 => self.acceptable.insert(pos, pid),
+            i => {
+                self.others.get_or_insert_with(Default::default)[i - 1].insert(pos, pid);
+                self.in_others += 1;
+            }
+        }
+    }
+
+    /// Take `pid` out of the list of type `t`; whether it was there.
+    #[inline]
+    pub fn remove(&mut self, t: PrefType, pid: PrefId) -> bool {
+        match (t.index(), &mut self.others) {
+            (0, _) => self.acceptable.remove(pid),
+            (i, Some(o)) => {
+                let removed = o[i - 1].remove(pid);
+                self.in_others -= u32::from(removed);
+                removed
+            }
+            (_, None) => false,
         }
     }
 
@@ -122,19 +144,18 @@ impl PrefLists {
     /// Whether no list holds a preference.
     #[inline]
     pub fn is_empty(&self) -> bool {
-        self.acceptable.is_empty()
-            && self
-                .others
-                .as_ref()
-                .is_none_or(|o| o.iter().all(PrefList::is_empty))
+        self.acceptable.is_empty() && self.in_others == 0
     }
 
     /// Empty every list, keeping the storage.
     pub fn clear(&mut self) {
         self.acceptable.clear();
-        if let Some(o) = &mut self.others {
+        if self.in_others > 0
+            && let Some(o) = &mut self.others
+        {
             o.iter_mut().for_each(PrefList::clear);
         }
+        self.in_others = 0;
     }
 }
 
@@ -143,32 +164,40 @@ impl PrefLists {
 pub struct InstId(pub u64);
 
 /// A preference `(id ^attr value type [referent])`.
+///
+/// Laid out by use (112 bytes): the fields that deciding a slot and taking a preference
+/// out of it read come first, in the first 64 bytes; the referent and the instantiation
+/// and record it came from, read less often, follow. Manners holds tens of thousands of
+/// preferences, created and read in passes too large for the cache, so the lines a
+/// preference spans are what its reads cost. (Aligning records to 64 bytes, 128 apiece,
+/// missed more: fewer records per line.)
 #[derive(Clone, Debug)]
+#[repr(C)]
 pub struct Pref {
     /// Its type.
     pub ty: PrefType,
-    /// Identifier.
-    pub id: Symbol,
-    /// Attribute.
-    pub attr: Symbol,
-    /// Value.
-    pub value: Symbol,
-    /// Referent of binary preferences.
-    pub referent: Option<Symbol>,
     /// o-supported: survives its instantiation's retraction.
     pub o_supported: bool,
-    /// The instantiation that made it (gone for o-supported ones whose instantiation retracted).
-    pub inst: Option<InstId>,
-    /// Goal level of that instantiation.
-    pub level: u32,
-    /// Index of the production that made it.
-    pub production: usize,
     /// Whether it is in preference memory.
     pub in_tm: bool,
     /// While in preference memory, the index of its slot (which lives at least as long:
     /// a slot is released only when empty), so that a retraction finds its list without
     /// a hash probe.
     pub slot: u32,
+    /// Goal level of that instantiation.
+    pub level: u32,
+    /// Index of the production that made it.
+    pub production: u32,
+    /// Value.
+    pub value: Symbol,
+    /// Identifier.
+    pub id: Symbol,
+    /// Attribute.
+    pub attr: Symbol,
+    /// Referent of binary preferences.
+    pub referent: Option<Symbol>,
+    /// The instantiation that made it (gone for o-supported ones whose instantiation retracted).
+    pub inst: Option<InstId>,
     /// The record of the substate instantiation (or justification) that made it, for
     /// backtracing; it outlives the instantiation's retraction (see `results.rs`).
     pub origin: Option<u64>,
@@ -182,7 +211,15 @@ pub const CHANGED_VALUES: usize = 8;
 /// its changed values (when they are few); a smaller one is decided whole.
 pub const BIG_SLOT: usize = 16;
 
-/// All preferences and WMEs for one `(id ^attr)`.
+/// A slot's WMEs: most slots have one (an operator's `^name`, a counter's value), kept in
+/// the slot itself rather than in a block of its own.
+pub type SlotWmes = SmallVec<[(Symbol, WmeId); 1]>;
+
+/// All preferences and WMEs for one `(id ^attr)`. A slot is touched several times per
+/// preference it gains or loses, and Manners holds tens of thousands of them at once, so
+/// it is kept small: the common slot (one acceptable preference, one WME) needs no heap
+/// block, and the lists only some slots use (a context slot's acceptable-preference WMEs,
+/// a big slot's changed values) cost one word each while empty.
 #[derive(Clone, Debug)]
 pub struct Slot {
     /// Identifier.
@@ -194,15 +231,15 @@ pub struct Slot {
     /// Preferences by type, in Soar's order.
     pub lists: PrefLists,
     /// The WMEs of the slot: for a context slot, the selected operator (at most one).
-    pub wmes: Vec<(Symbol, WmeId)>,
+    pub wmes: SlotWmes,
     /// For a context slot, the acceptable-preference WMEs (`^operator O1 +`).
-    pub acceptable_wmes: Vec<(Symbol, WmeId)>,
+    pub acceptable_wmes: ThinVec<(Symbol, WmeId)>,
     /// Preferences changed since the slot was last decided.
     pub changed: bool,
     /// For a non-context slot: the values whose acceptable or reject preferences changed
     /// since it was last decided, when they are few (see [`Slot::note_changed_value`]);
     /// only those values can have gained or lost their WME.
-    pub changed_values: Vec<Symbol>,
+    pub changed_values: ThinVec<Symbol>,
     /// More values changed than `changed_values` keeps: decide the whole slot.
     pub many_changed: bool,
     /// Queued in the agent's list of changed slots.
@@ -217,10 +254,10 @@ impl Slot {
             attr,
             context,
             lists: Default::default(),
-            wmes: Vec::new(),
-            acceptable_wmes: Vec::new(),
+            wmes: SlotWmes::new(),
+            acceptable_wmes: ThinVec::new(),
             changed: false,
-            changed_values: Vec::new(),
+            changed_values: ThinVec::new(),
             many_changed: false,
             queued: false,
         }
