@@ -28,3 +28,21 @@ collected() {
   fi
   echo "$n"
 }
+
+# The data-cache misses of the command given under callgrind's cache simulation, with a
+# 48 KB first level and a 2 MB last level (one core's L2 here: the large shared L3 of these
+# machines is what makes their timings of memory-bound work so noisy). Prints the last-level
+# data misses (reads plus writes). Exact, like the instruction count; about three times slower.
+missed() {
+  valgrind --tool=callgrind --callgrind-out-file=/dev/null --cache-sim=yes \
+    --D1=49152,12,64 --LL=2097152,16,64 "$@" >/dev/null 2>"$tmp/valgrind.txt" || true
+  local n
+  # Collected: Ir Dr Dw I1mr D1mr D1mw ILmr DLmr DLmw
+  n=$(sed -n 's/.*Collected :\( *[0-9]*\)\{7\} *\([0-9]*\) *\([0-9]*\).*/\2 \3/p' "$tmp/valgrind.txt")
+  if [[ -z "$n" ]]; then
+    echo "$0: no cache counts from valgrind for $*:" >&2
+    cat "$tmp/valgrind.txt" >&2
+    exit 1
+  fi
+  echo $((${n% *} + ${n#* }))
+}
