@@ -14,13 +14,22 @@ prepare_workloads() {
     > "$dir/manners.soar"
 }
 
-# The instructions callgrind counts for the command given (its output discarded; a run
-# stopped by its decision limit exits 3, which is expected here). $tmp must be a scratch
+# Run callgrind with its options, then `--`, then the command (its output discarded; a run
+# stopped by its decision limit exits 3, which is expected here), and print what the sed
+# script $1 takes from callgrind's "Collected" summary line. $tmp must be a scratch
 # directory; $0 names the caller in the error.
-collected() {
-  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" >/dev/null 2>"$tmp/valgrind.txt" || true
+callgrind_summary() {
+  local script=$1 opts=()
+  shift
+  while [[ $1 != -- ]]; do
+    opts+=("$1")
+    shift
+  done
+  shift
+  valgrind --tool=callgrind --callgrind-out-file=/dev/null "${opts[@]}" "$@" \
+    >/dev/null 2>"$tmp/valgrind.txt" || true
   local n
-  n=$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$tmp/valgrind.txt")
+  n=$(sed -n "$script" "$tmp/valgrind.txt")
   if [[ -z "$n" ]]; then
     echo "$0: no count from valgrind for $*:" >&2
     cat "$tmp/valgrind.txt" >&2
@@ -29,20 +38,19 @@ collected() {
   echo "$n"
 }
 
+# The instructions callgrind counts for the command given.
+collected() {
+  callgrind_summary 's/.*Collected : *\([0-9]*\).*/\1/p' -- "$@"
+}
+
 # The data-cache misses of the command given under callgrind's cache simulation, with a
 # 48 KB first level and a 2 MB last level (one core's L2 here: the large shared L3 of these
 # machines is what makes their timings of memory-bound work so noisy). Prints the last-level
 # data misses (reads plus writes). Exact, like the instruction count; about three times slower.
 missed() {
-  valgrind --tool=callgrind --callgrind-out-file=/dev/null --cache-sim=yes \
-    --D1=49152,12,64 --LL=2097152,16,64 "$@" >/dev/null 2>"$tmp/valgrind.txt" || true
-  local n
   # Collected: Ir Dr Dw I1mr D1mr D1mw ILmr DLmr DLmw
-  n=$(sed -n 's/.*Collected :\( *[0-9]*\)\{7\} *\([0-9]*\) *\([0-9]*\).*/\2 \3/p' "$tmp/valgrind.txt")
-  if [[ -z "$n" ]]; then
-    echo "$0: no cache counts from valgrind for $*:" >&2
-    cat "$tmp/valgrind.txt" >&2
-    exit 1
-  fi
+  local n
+  n=$(callgrind_summary 's/.*Collected :\( *[0-9]*\)\{7\} *\([0-9]*\) *\([0-9]*\).*/\2 \3/p' \
+    --cache-sim=yes --D1=49152,12,64 --LL=2097152,16,64 -- "$@") || exit 1
   echo $((${n% *} + ${n#* }))
 }
