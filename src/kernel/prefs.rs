@@ -49,7 +49,7 @@ impl PrefList {
 
     /// Take `pid` out; whether it was there.
     pub fn remove(&mut self, pid: PrefId) -> bool {
-        let v: &[PrefId] = &self.0;
+        let v = &self.0;
         // Look from both ends at once: a retraction usually takes one of the newest or
         // one of the oldest.
         let (mut i, mut j) = (0usize, v.len());
@@ -90,6 +90,7 @@ impl<'a> IntoIterator for &'a PrefList {
 /// other eleven types sit behind one allocation made when the slot first gets one of
 /// them (kept when the slot is reused). With all twelve inline a slot was 400 bytes, and
 /// Manners 128 spent a tenth of its time waiting for slots to come from memory.
+///
 /// How many preferences the other lists hold is counted, so that asking whether a slot is
 /// empty, or emptying it, does not read the eleven lists.
 #[derive(Clone, Debug, Default)]
@@ -696,6 +697,77 @@ mod tests {
         assert_eq!((&l).into_iter().count(), 3);
         l.clear();
         assert!(l.is_empty() && l.first().is_none());
+    }
+
+    const TYPES: [PrefType; PrefType::COUNT] = [
+        PrefType::Acceptable,
+        PrefType::Require,
+        PrefType::Reject,
+        PrefType::Prohibit,
+        PrefType::Best,
+        PrefType::Worst,
+        PrefType::UnaryIndifferent,
+        PrefType::NumericIndifferent,
+        PrefType::BinaryIndifferent,
+        PrefType::Better,
+        PrefType::Worse,
+        PrefType::Parallel,
+    ];
+
+    proptest::proptest! {
+        /// `PrefLists` against a plain list per type: what each list holds, what a
+        /// removal reports, and `is_empty` and `clear`, which read the count kept for the
+        /// eleven boxed lists rather than the lists.
+        #[test]
+        fn pref_lists_agree_with_a_list_per_type(
+            ops in proptest::collection::vec((0usize..PrefType::COUNT, 0u32..6, proptest::bool::ANY), 0..80),
+            clear_at in 0usize..80,
+        ) {
+            let mut l = PrefLists::default();
+            let mut model: Vec<Vec<u32>> = vec![Vec::new(); PrefType::COUNT];
+            for (k, (t, pid, add)) in ops.into_iter().enumerate() {
+                let ty = TYPES[t];
+                if k == clear_at {
+                    l.clear();
+                    model.iter_mut().for_each(Vec::clear);
+                }
+                // A preference is in one list at most once, as in a slot.
+                if add && model.iter().all(|m| !m.contains(&pid)) {
+                    l.insert(ty, 0, PrefId(pid));
+                    model[t].insert(0, pid);
+                } else if !add {
+                    let had = model[t].iter().position(|&p| p == pid);
+                    proptest::prop_assert_eq!(l.remove(ty, PrefId(pid)), had.is_some());
+                    if let Some(i) = had {
+                        model[t].remove(i);
+                    }
+                }
+                for (i, ty) in TYPES.iter().enumerate() {
+                    proptest::prop_assert_eq!(ids(l.get(*ty)), model[i].clone());
+                }
+                proptest::prop_assert_eq!(l.is_empty(), model.iter().all(Vec::is_empty));
+            }
+        }
+    }
+
+    #[test]
+    fn what_deciding_a_slot_reads_of_a_preference_is_in_its_first_64_bytes() {
+        use std::mem::{offset_of, size_of};
+        let end = |offset: usize, size: usize| offset + size;
+        for e in [
+            end(offset_of!(Pref, value), size_of::<Symbol>()),
+            end(offset_of!(Pref, id), size_of::<Symbol>()),
+            end(offset_of!(Pref, attr), size_of::<Symbol>()),
+            end(offset_of!(Pref, slot), 4),
+            end(offset_of!(Pref, level), 4),
+            end(offset_of!(Pref, production), 4),
+            end(offset_of!(Pref, ty), 1),
+            end(offset_of!(Pref, in_tm), 1),
+            end(offset_of!(Pref, o_supported), 1),
+        ] {
+            assert!(e <= 64, "a hot field ends at byte {e}");
+        }
+        assert_eq!(size_of::<Option<Pref>>(), 112);
     }
 
     #[test]
