@@ -42,7 +42,7 @@ fn universe() -> Universe {
     let c = syms.str("c");
     let attrs = vec![a, b, c];
     let mut values = vec![ids[0], ids[3], ids[4], ids[2], a, b];
-    values.extend([Symbol::Int(1), Symbol::Int(2), Symbol::float(2.0)]);
+    values.extend([Symbol::int(1), Symbol::int(2), Symbol::float(2.0)]);
     Universe {
         syms,
         ids,

@@ -33,7 +33,7 @@ impl World {
     /// states), digits integers, anything else a string.
     fn sym(&mut self, s: &str) -> Symbol {
         if let Ok(i) = s.parse::<i64>() {
-            return Symbol::Int(i);
+            return Symbol::int(i);
         }
         let b = s.as_bytes();
         if b.len() > 1 && b[0].is_ascii_uppercase() && b[1..].iter().all(u8::is_ascii_digit) {

@@ -173,7 +173,7 @@ impl Advisor {
                 (v, attr(agent, "z"), Symbol::float(p[2])),
                 (g, attr(agent, "cost"), Symbol::float(s.cost)),
                 (g, attr(agent, "delta"), Symbol::float(s.cost - best)),
-                (g, attr(agent, "rank"), Symbol::Int(s.rank as i64)),
+                (g, attr(agent, "rank"), Symbol::int(s.rank as i64)),
                 (g, attr(agent, "manual"), manual),
             ];
             self.shown.extend(t);
@@ -200,7 +200,7 @@ impl Advisor {
             out.push((root, a, Symbol::float(t)));
         }
         let a = agent.syms.str("k");
-        out.push((root, a, Symbol::Int(self.link.k as i64)));
+        out.push((root, a, Symbol::int(self.link.k as i64)));
         out
     }
 

@@ -299,7 +299,7 @@ impl CellEnv {
             .map(|&d| n.get(id, d).len())
             .sum::<usize>();
             let a = attr(agent, "horizontal-neighbours");
-            agent.add_input(x, a, Symbol::Int(horiz as i64));
+            agent.add_input(x, a, Symbol::int(horiz as i64));
             for (d, an) in [
                 (Direction::NegZ, "below"),
                 (Direction::PosX, "neighbour-x"),
@@ -323,7 +323,7 @@ impl CellEnv {
                 let a = agent.syms.str("slot");
                 agent.add_input(conveyor, a, s);
                 let a = agent.syms.str("index");
-                agent.add_input(s, a, Symbol::Int(i as i64 + 1));
+                agent.add_input(s, a, Symbol::int(i as i64 + 1));
                 s
             })
             .collect();
@@ -429,12 +429,12 @@ impl CellEnv {
             }
         }
         let a = agent.syms.str("turns");
-        out.push((conveyor, a, Symbol::Int(self.rotations as i64)));
+        out.push((conveyor, a, Symbol::int(self.rotations as i64)));
         let n = self.placed.iter().filter(|&&p| p).count();
         let a = agent.syms.str("placed");
-        out.push((root, a, Symbol::Int(n as i64)));
+        out.push((root, a, Symbol::int(n as i64)));
         let a = agent.syms.str("remaining");
-        out.push((root, a, Symbol::Int((self.placed.len() - n) as i64)));
+        out.push((root, a, Symbol::int((self.placed.len() - n) as i64)));
         if let Some(i) = self.last_placed {
             let a = agent.syms.str("last-placed");
             out.push((root, a, comp[i]));

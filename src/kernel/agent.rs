@@ -613,7 +613,7 @@ impl Agent {
 
     pub(super) fn new_id(&mut self, letter: char, level: u32) -> Symbol {
         let s = self.syms.new_id(letter);
-        if let Symbol::Id(i) = s {
+        if let Some(i) = s.as_id() {
             let i = i as usize;
             if self.id_level.len() <= i {
                 self.id_level.resize(i + 1, 0);
@@ -634,9 +634,9 @@ impl Agent {
 
     /// Goal level of an identifier (0 for constants and unknown ones).
     pub fn level_of(&self, s: Symbol) -> u32 {
-        match s {
-            Symbol::Id(i) => self.id_level.get(i as usize).copied().unwrap_or(0),
-            _ => 0,
+        match s.as_id() {
+            Some(i) => self.id_level.get(i as usize).copied().unwrap_or(0),
+            None => 0,
         }
     }
 
@@ -765,7 +765,7 @@ impl Agent {
             if ws.is_empty() {
                 self.wmes_of.remove(&id);
                 // The environment's last WME on a collected identifier: its entry can go.
-                if let Symbol::Id(i) = id
+                if let Some(i) = id.as_id()
                     && self.own.get(i as usize).is_some_and(|o| o.collected)
                 {
                     self.release_if_unheld(id);
@@ -1017,7 +1017,7 @@ impl Agent {
     /// A new identifier for input structures (level 1).
     pub fn new_input_id(&mut self, letter: char) -> Symbol {
         let s = self.new_id(letter, 1);
-        if let Symbol::Id(i) = s {
+        if let Some(i) = s.as_id() {
             let i = i as usize;
             if self.own.len() <= i {
                 self.own.resize(i + 1, Default::default());

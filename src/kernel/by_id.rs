@@ -18,10 +18,7 @@ impl<T> Default for ById<T> {
 
 impl<T> ById<T> {
     fn index(s: Symbol) -> Option<usize> {
-        match s {
-            Symbol::Id(i) => Some(i as usize),
-            _ => None,
-        }
+        s.as_id().map(|i| i as usize)
     }
 
     /// Append to `id`'s list.
@@ -61,6 +58,6 @@ impl<T> ById<T> {
             .iter()
             .enumerate()
             .filter(|(_, l)| !l.is_empty())
-            .map(|(i, _)| Symbol::Id(i as u32))
+            .map(|(i, _)| Symbol::id(i as u32))
     }
 }

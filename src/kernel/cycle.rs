@@ -47,7 +47,7 @@ impl Agent {
         let a = n.result;
         wmes.push(self.wm_add(e, a, r2, false));
         let a = n.present_id;
-        wmes.push(self.wm_add(e, a, Symbol::Int(1), false));
+        wmes.push(self.wm_add(e, a, Symbol::int(1), false));
         let l = self.new_id('L', level);
         let a = n.smem;
         wmes.push(self.wm_add(s, a, l, false));
@@ -120,7 +120,7 @@ impl Agent {
         let mut counts = Vec::new();
         if !values.is_empty() {
             let a = self.known.arch.item_count;
-            counts.push(self.wm_add(s, a, Symbol::Int(values.len() as i64), false));
+            counts.push(self.wm_add(s, a, Symbol::int(values.len() as i64), false));
         }
         let slot = self.goals.get(g.wrapping_sub(1)).map(|sup| sup.slot);
         let non_numeric: Vec<Symbol> = values
@@ -141,7 +141,7 @@ impl Agent {
         }
         if !non_numeric.is_empty() {
             let a = self.known.arch.non_numeric_count;
-            counts.push(self.wm_add(s, a, Symbol::Int(non_numeric.len() as i64), false));
+            counts.push(self.wm_add(s, a, Symbol::int(non_numeric.len() as i64), false));
         }
         self.goals[g].counts = counts;
     }

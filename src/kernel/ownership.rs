@@ -60,7 +60,7 @@ pub(super) struct OwnScratch {
 
 impl Agent {
     fn own(&mut self, s: Symbol) -> Option<&mut Own> {
-        let Symbol::Id(i) = s else { return None };
+        let i = s.as_id()?;
         let i = i as usize;
         if self.own.len() <= i {
             self.own.resize(i + 1, Own::default());
@@ -85,7 +85,7 @@ impl Agent {
         let o = self.own_of(to);
         o.links += 1;
         let Some(from) = from else { return };
-        if let Symbol::Id(f) = from {
+        if let Some(f) = from.as_id() {
             o.from.push(f);
         }
         let (lf, lt) = (self.level_of(from), self.level_of(to));
@@ -115,7 +115,7 @@ impl Agent {
         if was == 0 {
             return;
         }
-        if let Some(Symbol::Id(f)) = from
+        if let Some(f) = from.and_then(Symbol::as_id)
             && let Some(i) = o.from.iter().rposition(|x| *x == f)
         {
             o.from.swap_remove(i);
@@ -180,9 +180,9 @@ impl Agent {
         stack.clear();
         stack.push(id);
         while let Some(s) = stack.pop() {
-            let Symbol::Id(i) = s else { continue };
+            let Some(i) = s.as_id() else { continue };
             for &f in &self.own[i as usize].from {
-                let src = Symbol::Id(f);
+                let src = Symbol::id(f);
                 if self.syms.is_goal(src) {
                     let l = self.level_of(src);
                     if l != 0
@@ -211,7 +211,7 @@ impl Agent {
         let mut stack = vec![id];
         let mut next = Vec::new();
         while let Some(s) = stack.pop() {
-            let Symbol::Id(i) = s else { continue };
+            let Some(i) = s.as_id() else { continue };
             if self.syms.is_goal(s) || self.syms.is_impasse(s) {
                 continue;
             }
@@ -298,7 +298,7 @@ impl Agent {
     pub(super) fn release_queued_ids(&mut self) {
         let mut queue = std::mem::take(&mut self.release_queue);
         for &id in &queue {
-            let Symbol::Id(i) = id else { continue };
+            let Some(i) = id.as_id() else { continue };
             let o = &mut self.own[i as usize];
             if o.links == 0 && o.held == 0 && !self.wmes_of.contains_key(&id) {
                 self.syms.release_id(id);
@@ -357,7 +357,7 @@ impl Agent {
         // (3) Mark what the remaining ones reach at or below their level (goals keep
         // theirs: they are the anchors).
         let mut roots = std::mem::take(&mut self.unknown_level);
-        roots.retain(|r| matches!(r, Symbol::Id(i) if self.own[*i as usize].unknown));
+        roots.retain(|r| r.as_id().is_some_and(|i| self.own[i as usize].unknown));
         if roots.is_empty() {
             // Its storage back, for the next phase's links.
             self.unknown_level = roots;
@@ -397,10 +397,10 @@ impl Agent {
         sc.best.clear();
         sc.heap.clear();
         for &m in &sc.marked {
-            let Symbol::Id(i) = m else { continue };
+            let Some(i) = m.as_id() else { continue };
             let mut b = u32::MAX;
             for &f in &self.own[i as usize].from {
-                let src = Symbol::Id(f);
+                let src = Symbol::id(f);
                 let known = self.own.get(f as usize).is_none_or(|o| !o.unknown);
                 let l = self.level_of(src);
                 if known && l != 0 {
@@ -413,7 +413,7 @@ impl Agent {
             }
         }
         while let Some(std::cmp::Reverse((l, i))) = sc.heap.pop() {
-            let m = Symbol::Id(i);
+            let m = Symbol::id(i);
             if sc.best.get(&m).is_some_and(|b| *b < l) {
                 continue;
             }
@@ -424,7 +424,7 @@ impl Agent {
                     && l < *b
                 {
                     *b = l;
-                    if let Symbol::Id(ci) = c {
+                    if let Some(ci) = c.as_id() {
                         sc.heap.push(std::cmp::Reverse((l, ci)));
                     }
                 }
@@ -438,7 +438,7 @@ impl Agent {
             self.own_of(m).unknown = false;
             if b == u32::MAX {
                 sc.gone.push(m);
-            } else if let Symbol::Id(i) = m {
+            } else if let Some(i) = m.as_id() {
                 self.id_level[i as usize] = b;
             }
         }
@@ -488,10 +488,7 @@ impl Agent {
         }
         let mut problems = Vec::new();
         let mut live: Vec<Symbol> = self.wmes_of.keys().chain(self.slots_of.keys()).collect();
-        live.sort_by_key(|s| match s {
-            Symbol::Id(i) => *i,
-            _ => 0,
-        });
+        live.sort_by_key(|s| s.as_id().unwrap_or(0));
         live.dedup();
         for s in live {
             match level.get(&s) {
@@ -508,7 +505,7 @@ impl Agent {
             }
         }
         for (&s, &l) in &level {
-            if let Symbol::Id(i) = s {
+            if let Some(i) = s.as_id() {
                 let links = self.own.get(i as usize).map_or(0, |o| o.links);
                 if links == 0 && !self.syms.is_goal(s) {
                     problems.push(format!(

@@ -166,7 +166,7 @@ pub struct InstId(pub u64);
 
 /// A preference `(id ^attr value type [referent])`.
 ///
-/// Laid out by use (112 bytes): the fields that deciding a slot and taking a preference
+/// Laid out by use (80 bytes): the fields that deciding a slot and taking a preference
 /// out of it read come first, in the first 64 bytes; the referent and the instantiation
 /// and record it came from, read less often, follow. Manners holds tens of thousands of
 /// preferences, created and read in passes too large for the cache, so the lines a
@@ -387,8 +387,8 @@ impl Marks {
 
     /// Add `v`; whether it was not there.
     pub(super) fn insert(&mut self, v: Symbol) -> bool {
-        match v {
-            Symbol::Id(i) => {
+        match v.as_id() {
+            Some(i) => {
                 let i = i as usize;
                 if self.ids.len() <= i {
                     self.ids.resize(i + 1, 0);
@@ -397,15 +397,15 @@ impl Marks {
                 self.ids[i] = self.stamp;
                 new
             }
-            _ => self.others.insert(v),
+            None => self.others.insert(v),
         }
     }
 
     /// Whether `v` is in the set.
     pub(super) fn contains(&self, v: Symbol) -> bool {
-        match v {
-            Symbol::Id(i) => self.ids.get(i as usize) == Some(&self.stamp),
-            _ => self.others.contains(&v),
+        match v.as_id() {
+            Some(i) => self.ids.get(i as usize) == Some(&self.stamp),
+            None => self.others.contains(&v),
         }
     }
 }
@@ -767,7 +767,7 @@ mod tests {
         ] {
             assert!(e <= 64, "a hot field ends at byte {e}");
         }
-        assert_eq!(size_of::<Option<Pref>>(), 112);
+        assert_eq!(size_of::<Option<Pref>>(), 80);
     }
 
     #[test]
@@ -795,18 +795,18 @@ mod tests {
     fn marks_start_empty_each_time_for_every_kind_of_symbol() {
         let mut m = Marks::default();
         m.clear();
-        assert!(m.insert(Symbol::Id(5)) && !m.insert(Symbol::Id(5)));
-        assert!(m.insert(Symbol::Str(5)) && !m.insert(Symbol::Str(5)));
-        assert!(m.contains(Symbol::Id(5)) && m.contains(Symbol::Str(5)));
-        assert!(!m.contains(Symbol::Id(6)) && !m.contains(Symbol::Int(5)));
+        assert!(m.insert(Symbol::id(5)) && !m.insert(Symbol::id(5)));
+        assert!(m.insert(Symbol::string(5)) && !m.insert(Symbol::string(5)));
+        assert!(m.contains(Symbol::id(5)) && m.contains(Symbol::string(5)));
+        assert!(!m.contains(Symbol::id(6)) && !m.contains(Symbol::int(5)));
         m.clear();
-        assert!(!m.contains(Symbol::Id(5)) && !m.contains(Symbol::Str(5)));
-        assert!(m.insert(Symbol::Id(5)));
+        assert!(!m.contains(Symbol::id(5)) && !m.contains(Symbol::string(5)));
+        assert!(m.insert(Symbol::id(5)));
         // At the stamp's wrap the table is reset: neither an old mark nor an unmarked
         // entry (stamp 0) reads as present.
         m.stamp = u32::MAX;
-        m.insert(Symbol::Id(7));
+        m.insert(Symbol::id(7));
         m.clear();
-        assert!(!m.contains(Symbol::Id(7)) && !m.contains(Symbol::Id(6)));
+        assert!(!m.contains(Symbol::id(7)) && !m.contains(Symbol::id(6)));
     }
 }

@@ -268,7 +268,9 @@ impl RhsLowering<'_> {
 
     fn letter_of(&self, v: &RhsValue) -> char {
         match v {
-            RhsValue::Const(Symbol::Str(i)) => self.syms.text(*i).chars().next().unwrap_or('i'),
+            RhsValue::Const(s) if let Some(i) = s.as_str_index() => {
+                self.syms.text(i).chars().next().unwrap_or('i')
+            }
             _ => 'i',
         }
     }

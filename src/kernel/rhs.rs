@@ -8,7 +8,7 @@
 //! argument is an error string the kernel reports as a warning, skipping the action (as
 //! Soar does), never a panic.
 
-use crate::wm::{Symbol, Symbols, format_float};
+use crate::wm::{Symbol, SymbolKind, Symbols, Unpacked, format_float};
 use rand::RngExt;
 use rand::rngs::ChaCha8Rng;
 
@@ -47,22 +47,17 @@ fn num(s: Symbol, f: &str) -> Result<f64, String> {
 }
 
 fn int(s: Symbol, f: &str) -> Result<i64, String> {
-    match s {
-        Symbol::Int(i) => Ok(i),
-        _ => Err(format!("({f}) needs integers")),
-    }
+    s.as_int().ok_or_else(|| format!("({f}) needs integers"))
 }
 
 fn arith(name: &str, args: &[Symbol]) -> Result<Symbol, String> {
-    let all_int = args.iter().all(|a| matches!(a, Symbol::Int(_)));
+    let all_int = args.iter().all(|a| a.kind() == SymbolKind::Int);
     if args.iter().any(|a| a.as_f64().is_none()) {
         return Err(format!("({name}) needs numbers"));
     }
     if all_int && name != "/" {
         // Every argument is an integer: fold them as they are (no copy).
-        let mut ints = args
-            .iter()
-            .map(|a| if let Symbol::Int(i) = a { *i } else { 0 });
+        let mut ints = args.iter().map(|a| a.as_int().unwrap_or(0));
         let r = match name {
             "+" => ints.fold(0i64, |a, b| a.wrapping_add(b)),
             "*" => ints.fold(1i64, |a, b| a.wrapping_mul(b)),
@@ -73,7 +68,7 @@ fn arith(name: &str, args: &[Symbol]) -> Result<Symbol, String> {
             },
             _ => unreachable!(),
         };
-        return Ok(Symbol::Int(r));
+        return Ok(Symbol::int(r));
     }
     let fs: Vec<f64> = args.iter().filter_map(|a| a.as_f64()).collect();
     let r = match name {
@@ -146,16 +141,19 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
             if b == 0 {
                 return Err(format!("({name}) divides by zero"));
             }
-            Symbol::Int(if name == "div" {
+            Symbol::int(if name == "div" {
                 a.wrapping_div(b)
             } else {
                 a.wrapping_rem(b)
             })
         }
-        "abs" => match one(name)? {
-            Symbol::Int(i) => Symbol::Int(i.wrapping_abs()),
-            s => Symbol::float(num(s, name)?.abs()),
-        },
+        "abs" => {
+            let s = one(name)?;
+            match s.as_int() {
+                Some(i) => Symbol::int(i.wrapping_abs()),
+                None => Symbol::float(num(s, name)?.abs()),
+            }
+        }
         "min" | "max" => {
             if args.is_empty() {
                 return Err(format!("({name}) needs arguments"));
@@ -184,21 +182,23 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
             };
             Symbol::float(num(*a, name)?.atan2(num(*b, name)?))
         }
-        "int" => match one(name)? {
-            Symbol::Int(i) => Symbol::Int(i),
-            Symbol::Float(f) => Symbol::Int(f.get().trunc() as i64),
-            s => {
+        "int" => match one(name)?.unpack() {
+            Unpacked::Int(i) => Symbol::int(i),
+            Unpacked::Float(f) => Symbol::int(f.get().trunc() as i64),
+            u => {
+                let s = Symbol::from(u);
                 let t = text(cx, s);
                 match t.trim().parse::<f64>() {
-                    Ok(x) => Symbol::Int(x.trunc() as i64),
+                    Ok(x) => Symbol::int(x.trunc() as i64),
                     Err(_) => return Err(format!("(int) cannot convert {t}")),
                 }
             }
         },
-        "float" => match one(name)? {
-            Symbol::Int(i) => Symbol::float(i as f64),
-            Symbol::Float(f) => Symbol::Float(f),
-            s => {
+        "float" => match one(name)?.unpack() {
+            Unpacked::Int(i) => Symbol::float(i as f64),
+            Unpacked::Float(f) => Symbol::float(f.get()),
+            u => {
+                let s = Symbol::from(u);
                 let t = text(cx, s);
                 match t.trim().parse::<f64>() {
                     Ok(x) => Symbol::float(x),
@@ -208,8 +208,8 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
         },
         "string" => {
             let s = one(name)?;
-            let t = match s {
-                Symbol::Float(f) => format_float(f.get()),
+            let t = match s.unpack() {
+                Unpacked::Float(f) => format_float(f.get()),
                 _ => text(cx, s),
             };
             cx.syms.str(&t)
@@ -241,19 +241,32 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
                 }
             }
         }
-        "timestamp" | "dc" => Symbol::Int(cx.decisions as i64),
+        "timestamp" | "dc" => Symbol::int(cx.decisions as i64),
+        // Soar's ranges: [0, n] for a positive n, otherwise (no argument, or n <= 0)
+        // a 32-bit signed integer.
         "rand-int" => {
-            let hi = match args.first() {
-                Some(a) => int(*a, name)?,
-                None => i64::MAX,
+            let n = match args.first() {
+                Some(a) => match a.unpack() {
+                    Unpacked::Float(f) => f.get() as i64,
+                    _ => int(*a, name)?,
+                },
+                None => 0,
             };
-            if hi < 0 {
-                Symbol::Int(-cx.rng.random_range(0..=hi.saturating_neg()))
+            if n > 0 {
+                Symbol::int(cx.rng.random_range(0..=n))
             } else {
-                Symbol::Int(cx.rng.random_range(0..=hi))
+                Symbol::int(cx.rng.random_range(i32::MIN as i64..=i32::MAX as i64))
             }
         }
-        "rand-float" => Symbol::float(cx.rng.random::<f64>()),
+        // [0, n] for a positive n, otherwise [0, 1].
+        "rand-float" => {
+            let n = match args.first() {
+                Some(a) => num(*a, name)?,
+                None => 0.0,
+            };
+            let x = cx.rng.random::<f64>();
+            Symbol::float(if n > 0.0 { x * n } else { x })
+        }
         "ifeq" => {
             let [a, b, t, f] = args else {
                 return Err("(ifeq) needs four arguments".into());
@@ -262,7 +275,7 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
         }
         "strlen" => {
             let t = text(cx, one(name)?);
-            Symbol::Int(t.chars().count() as i64)
+            Symbol::int(t.chars().count() as i64)
         }
         "trim" => {
             let t = text(cx, one(name)?);
@@ -304,7 +317,7 @@ mod tests {
     /// anywhere, or `/`, gives a float; `-` of one argument negates, of none is an error.
     #[test]
     fn arithmetic_folds_its_arguments() {
-        let ints = |xs: &[i64]| xs.iter().map(|&x| Symbol::Int(x)).collect::<Vec<_>>();
+        let ints = |xs: &[i64]| xs.iter().map(|&x| Symbol::int(x)).collect::<Vec<_>>();
         with_cx(|cx| {
             let mut rng = ChaCha8Rng::seed_from_u64(7);
             for _ in 0..500 {
@@ -324,13 +337,13 @@ mod tests {
                 } else {
                     xs[1..].iter().fold(xs[0], |s, x| s.wrapping_sub(*x))
                 };
-                assert_eq!(call("+", &a, cx), Ok(Some(Symbol::Int(sum))), "{xs:?}");
-                assert_eq!(call("*", &a, cx), Ok(Some(Symbol::Int(prod))), "{xs:?}");
-                assert_eq!(call("-", &a, cx), Ok(Some(Symbol::Int(diff))), "{xs:?}");
+                assert_eq!(call("+", &a, cx), Ok(Some(Symbol::int(sum))), "{xs:?}");
+                assert_eq!(call("*", &a, cx), Ok(Some(Symbol::int(prod))), "{xs:?}");
+                assert_eq!(call("-", &a, cx), Ok(Some(Symbol::int(diff))), "{xs:?}");
             }
-            assert_eq!(call("+", &[], cx), Ok(Some(Symbol::Int(0))));
+            assert_eq!(call("+", &[], cx), Ok(Some(Symbol::int(0))));
             assert!(call("-", &[], cx).is_err());
-            let mixed = [Symbol::Int(1), Symbol::float(2.5)];
+            let mixed = [Symbol::int(1), Symbol::float(2.5)];
             assert_eq!(call("+", &mixed, cx), Ok(Some(Symbol::float(3.5))));
             assert_eq!(call("/", &ints(&[7, 2]), cx), Ok(Some(Symbol::float(3.5))));
         });
@@ -343,7 +356,7 @@ mod tests {
         with_cx(|cx| {
             for f in crate::lang::functions::KNOWN {
                 let n = f.max_args.unwrap_or(f.min_args.max(1)).max(f.min_args);
-                let args = vec![Symbol::Int(2); n];
+                let args = vec![Symbol::int(2); n];
                 if let Err(e) = call(f.name, &args, cx) {
                     assert!(!e.starts_with("unknown"), "{}: {e}", f.name);
                 }
@@ -355,9 +368,49 @@ mod tests {
         });
     }
 
+    /// Soar's ranges: `(rand-int n)` is in [0, n] for a positive n and a 32-bit signed
+    /// integer otherwise (no argument, zero, a negative bound, even the most negative);
+    /// `(rand-float n)` is in [0, n] for a positive n, else in [0, 1].
     #[test]
-    fn rand_int_with_the_most_negative_bound_does_not_overflow() {
-        let r = with_cx(|cx| call("rand-int", &[Symbol::Int(i64::MIN)], cx)).unwrap();
-        assert!(matches!(r, Some(Symbol::Int(x)) if x <= 0));
+    fn rand_int_and_rand_float_draw_from_soars_ranges() {
+        let draw = |f: &str, args: &[Symbol]| {
+            with_cx(|cx| {
+                (0..200)
+                    .map(|_| call(f, args, cx).unwrap().unwrap())
+                    .collect::<Vec<_>>()
+            })
+        };
+        let int32 = i32::MIN as i64..=i32::MAX as i64;
+        for args in [
+            vec![],
+            vec![Symbol::int(0)],
+            vec![Symbol::int(-5)],
+            vec![Symbol::int(i64::MIN)],
+        ] {
+            let xs = draw("rand-int", &args);
+            assert!(
+                xs.iter()
+                    .all(|x| x.as_int().is_some_and(|i| int32.contains(&i))),
+                "{args:?}"
+            );
+            // Not only the non-positive half: the range is the whole of a 32-bit integer.
+            assert!(xs.iter().any(|x| x.as_int().unwrap() > 0), "{args:?}");
+            assert!(xs.iter().any(|x| x.as_int().unwrap() < 0), "{args:?}");
+        }
+        let xs = draw("rand-int", &[Symbol::int(3)]);
+        assert!(xs.iter().all(|x| (0..=3).contains(&x.as_int().unwrap())));
+        assert!((0..=3).all(|k| xs.contains(&Symbol::int(k))));
+        let xs = draw("rand-float", &[Symbol::int(10)]);
+        assert!(xs.iter().all(|x| x.kind() == SymbolKind::Float));
+        assert!(
+            xs.iter()
+                .all(|x| (0.0..=10.0).contains(&x.as_f64().unwrap()))
+        );
+        assert!(xs.iter().any(|x| x.as_f64().unwrap() > 1.0));
+        let xs = draw("rand-float", &[]);
+        assert!(
+            xs.iter()
+                .all(|x| (0.0..=1.0).contains(&x.as_f64().unwrap()))
+        );
     }
 }

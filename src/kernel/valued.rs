@@ -139,9 +139,9 @@ impl AttrValues {
 
 /// An attribute's text, the key it is known by here.
 fn text(syms: &Symbols, attr: Symbol) -> Cow<'_, str> {
-    match attr {
-        Symbol::Str(i) => Cow::Borrowed(syms.text(i)),
-        _ => Cow::Owned(syms.to_text(attr)),
+    match attr.as_str_index() {
+        Some(i) => Cow::Borrowed(syms.text(i)),
+        None => Cow::Owned(syms.to_text(attr)),
     }
 }
 

@@ -21,7 +21,7 @@ use crate::wm::{Symbol, Symbols, Wme, WmeId, WorkingMemory};
 pub(crate) type Key = [Symbol; 3];
 
 /// Filler for key positions a key does not use.
-pub(crate) const PAD: Symbol = Symbol::Int(0);
+pub(crate) const PAD: Symbol = Symbol::small_int(0);
 
 /// The three fields of a WME, in order.
 #[inline]

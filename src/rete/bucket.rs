@@ -2,26 +2,15 @@
 //!
 //! Most joins hash on one field (an identifier), some on two; a table per arity keeps
 //! an entry for a one-field key at 24 bytes instead of 40 and compares only the fields
-//! used. A key is stored as plain words (owner and field kinds, then payloads), so
-//! equality is exact and cheap and the hash folds the words into one.
+//! used. A key is stored as plain words (the owner, then each symbol's word, which
+//! names its kind too), so equality is exact and cheap and the hash folds the words
+//! into one.
 
 use super::alpha::Key;
 use super::store::FxMap;
 use crate::wm::Symbol;
 use std::hash::{Hash, Hasher};
 use std::mem::size_of;
-
-/// A symbol as (kind, payload) words: keys compare and hash as plain integers, with one
-/// look at each symbol's kind when the key is made (not one per comparison and hash).
-#[inline]
-fn enc(s: Symbol) -> (u64, u64) {
-    match s {
-        Symbol::Id(i) => (0, i as u64),
-        Symbol::Str(i) => (1, i as u64),
-        Symbol::Int(i) => (2, i as u64),
-        Symbol::Float(b) => (3, b.0),
-    }
-}
 
 #[inline]
 fn fold(words: &[u64]) -> u64 {
@@ -33,8 +22,8 @@ fn fold(words: &[u64]) -> u64 {
     x
 }
 
-/// The name of a bucket or dispatch entry with three key fields: the owner and the
-/// fields' kinds in one word, then their payloads.
+/// The name of a bucket or dispatch entry with three key fields: the owner, then the
+/// fields' symbols.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct BucketKey([u64; 4]);
 
@@ -42,8 +31,8 @@ impl BucketKey {
     /// The key of `owner` (node, alpha index, dispatch mask) for `k`.
     #[inline]
     pub(crate) fn new(owner: u32, k: Key) -> BucketKey {
-        let [(ka, a), (kb, b), (kc, c)] = k.map(enc);
-        BucketKey([(owner as u64) << 6 | ka << 4 | kb << 2 | kc, a, b, c])
+        let [a, b, c] = k.map(Symbol::bits);
+        BucketKey([owner as u64, a, b, c])
     }
 }
 
@@ -54,15 +43,14 @@ impl Hash for BucketKey {
     }
 }
 
-/// A one-field key: owner and kind, payload.
+/// A one-field key: owner, symbol.
 #[derive(Clone, Copy, PartialEq, Eq)]
 struct Key1([u64; 2]);
 
 impl Key1 {
     #[inline]
     fn new(owner: u32, a: Symbol) -> Key1 {
-        let (ka, a) = enc(a);
-        Key1([(owner as u64) << 2 | ka, a])
+        Key1([owner as u64, a.bits()])
     }
 }
 
@@ -73,15 +61,14 @@ impl Hash for Key1 {
     }
 }
 
-/// A two-field key: owner and kinds, payloads.
+/// A two-field key: owner, symbols.
 #[derive(Clone, Copy, PartialEq, Eq)]
 struct Key2([u64; 3]);
 
 impl Key2 {
     #[inline]
     fn new(owner: u32, a: Symbol, b: Symbol) -> Key2 {
-        let ((ka, a), (kb, b)) = (enc(a), enc(b));
-        Key2([(owner as u64) << 4 | ka << 2 | kb, a, b])
+        Key2([owner as u64, a.bits(), b.bits()])
     }
 }
 
@@ -183,7 +170,7 @@ mod tests {
     #[test]
     fn arities_are_kept_apart_and_exact() {
         let mut m = BucketMap::default();
-        let k = [Symbol::Id(1), Symbol::Str(2), Symbol::Int(3)];
+        let k = [Symbol::id(1), Symbol::string(2), Symbol::int(3)];
         m.insert(7, 0b001, &k, 10);
         m.insert(7, 0b101, &k, 11);
         m.insert(7, 0b111, &k, 12);
@@ -194,12 +181,12 @@ mod tests {
         assert_eq!(m.get(8, 0b001, &k), Some(13));
         // Only the masked fields count.
         assert_eq!(
-            m.get(7, 0b001, &[Symbol::Id(1), Symbol::Int(0), Symbol::Int(0)]),
+            m.get(7, 0b001, &[Symbol::id(1), Symbol::int(0), Symbol::int(0)]),
             Some(10)
         );
         // Same word, different kind: no confusion.
         assert_eq!(
-            m.get(7, 0b001, &[Symbol::Int(1), Symbol::Int(0), Symbol::Int(0)]),
+            m.get(7, 0b001, &[Symbol::int(1), Symbol::int(0), Symbol::int(0)]),
             None
         );
         m.remove(7, 0b101, &k);

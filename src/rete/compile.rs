@@ -45,7 +45,7 @@ pub struct CompiledLhs {
 pub fn constant(c: &ast::Constant, syms: &mut Symbols) -> Symbol {
     match c {
         ast::Constant::Symbol(s) => syms.str(s),
-        ast::Constant::Int(i) => Symbol::Int(*i),
+        ast::Constant::Int(i) => Symbol::int(*i),
         ast::Constant::Float(f) => Symbol::float(*f),
     }
 }

@@ -660,9 +660,9 @@ mod tests {
             Cond::Pos(pat(v(1), c(on), v(5))),
             Cond::Pos(pat(v(2), c(disk), v(4))),
             Cond::Pos(pat(v(2), c(on), v(5))),
-            Cond::Pos(pat(v(3), c(name), c(Symbol::Int(1)))),
-            Cond::Pos(pat(v(4), c(name), c(Symbol::Int(2)))),
-            Cond::Pos(pat(v(5), c(name), c(Symbol::Int(3)))),
+            Cond::Pos(pat(v(3), c(name), c(Symbol::int(1)))),
+            Cond::Pos(pat(v(4), c(name), c(Symbol::int(2)))),
+            Cond::Pos(pat(v(5), c(name), c(Symbol::int(3)))),
         ];
         (conds, [holds, disk])
     }

@@ -285,14 +285,14 @@ mod tests {
             m.insert(
                 (
                     i % 7,
-                    [Symbol::Int(i as i64), Symbol::Str(i), Symbol::Id(3)],
+                    [Symbol::int(i as i64), Symbol::string(i), Symbol::id(3)],
                 ),
                 i,
             );
         }
         assert_eq!(m.len(), 1000);
         assert_eq!(
-            m[&(5, [Symbol::Int(12), Symbol::Str(12), Symbol::Id(3)])],
+            m[&(5, [Symbol::int(12), Symbol::string(12), Symbol::id(3)])],
             12
         );
     }

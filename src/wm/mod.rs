@@ -25,7 +25,7 @@ mod symbol;
 mod wme;
 
 pub use symbol::{
-    FloatBits, IdInfo, Symbol, SymbolDisplay, SymbolKind, Symbols, compare, format_float,
+    FloatBits, IdInfo, Symbol, SymbolDisplay, SymbolKind, Symbols, Unpacked, compare, format_float,
     needs_bars,
 };
 pub use wme::{Wme, WmeId, WorkingMemory};

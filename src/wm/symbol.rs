@@ -6,19 +6,49 @@
 //! relational tests (`<`, `>=`, ...) compare numbers across the two kinds.
 
 use std::cmp::Ordering;
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::fmt;
+use std::num::NonZeroU64;
+use std::sync::RwLock;
 
-/// One symbol of working memory.
+/// One symbol of working memory, in one machine word.
+///
+/// Every WME holds three symbols and every preference four, and the decision cycle and
+/// the RETE compare and hash them all the time, so a symbol is a NaN-boxed `u64` (8 bytes,
+/// 8 in an `Option` too) rather than a tagged enum (16): a float is its own bit pattern
+/// (NaNs made one canonical NaN), and identifiers, strings and integers live in the
+/// negative quiet-NaN space no float uses, with a 3-bit kind and a 48-bit payload.
+/// Integers outside ±2⁴⁷ are kept once in a process-wide table and named by their
+/// position there, so equality stays equality of words. [`Symbol::unpack`] gives the
+/// [`Unpacked`] view to match on.
+///
+/// Stored as the bit pattern XOR [`BOXED`]: boxed symbols become small numbers (kind << 48
+/// | payload) and no symbol is zero, which gives `Option<Symbol>` its niche.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Symbol(NonZeroU64);
+
+/// The bits of the boxed space: sign, all-ones exponent and the quiet bit.
+const BOXED: u64 = 0xFFF8_0000_0000_0000;
+/// Payload bits of a boxed symbol.
+const PAYLOAD: u64 = (1 << 48) - 1;
+const KIND_ID: u64 = 1;
+const KIND_STR: u64 = 2;
+const KIND_INT: u64 = 3;
+const KIND_BIG_INT: u64 = 4;
+/// The one NaN a float symbol holds.
+const CANONICAL_NAN: u64 = 0x7FF8_0000_0000_0000;
+
+/// A symbol taken apart, to match on (the same variants, order and `Debug` output the
+/// symbol had as an enum).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Symbol {
+pub enum Unpacked {
     /// An identifier (`S1`, `O12`): index into the identifier table.
     Id(u32),
     /// A string constant: index into the string table.
     Str(u32),
     /// An integer constant.
     Int(i64),
-    /// A float constant, stored as its bit pattern so that it can be hashed.
+    /// A float constant, by its bit pattern.
     Float(FloatBits),
 }
 
@@ -33,36 +63,198 @@ impl FloatBits {
     }
 }
 
+/// Integers too large for a payload, by position (never freed: they are rare).
+static BIG_INTS: RwLock<BigInts> = RwLock::new(BigInts {
+    values: Vec::new(),
+    index: BTreeMap::new(),
+});
+
+/// The table behind integers outside a boxed payload's range.
+struct BigInts {
+    values: Vec<i64>,
+    index: BTreeMap<i64, u32>,
+}
+
 impl Symbol {
+    #[inline]
+    const fn boxed(kind: u64, payload: u64) -> Symbol {
+        match NonZeroU64::new(kind << 48 | payload) {
+            Some(n) => Symbol(n),
+            None => panic!("a boxed symbol has a kind"),
+        }
+    }
+
+    /// The identifier with table index `i`.
+    #[inline]
+    pub const fn id(i: u32) -> Symbol {
+        Symbol::boxed(KIND_ID, i as u64)
+    }
+
+    /// The string constant with table index `i` (see [`Symbols::str`]).
+    #[inline]
+    pub const fn string(i: u32) -> Symbol {
+        Symbol::boxed(KIND_STR, i as u64)
+    }
+
+    /// An integer constant within ±2⁴⁷ (a compile-time constant; see [`Symbol::int`]).
+    #[inline]
+    pub const fn small_int(i: i64) -> Symbol {
+        assert!(i >= -(1 << 47) && i < (1 << 47), "small_int out of range");
+        Symbol::boxed(KIND_INT, i as u64 & PAYLOAD)
+    }
+
+    /// An integer constant.
+    #[inline]
+    pub fn int(i: i64) -> Symbol {
+        if (-(1 << 47)..(1 << 47)).contains(&i) {
+            Symbol::small_int(i)
+        } else {
+            Symbol::big_int(i)
+        }
+    }
+
+    #[cold]
+    fn big_int(i: i64) -> Symbol {
+        let mut table = BIG_INTS.write().unwrap_or_else(|e| e.into_inner());
+        let k = match table.index.get(&i) {
+            Some(&k) => k,
+            None => {
+                let k = table.values.len() as u32;
+                table.values.push(i);
+                table.index.insert(i, k);
+                k
+            }
+        };
+        Symbol::boxed(KIND_BIG_INT, k as u64)
+    }
+
     /// A float symbol.
+    #[inline]
     pub fn float(x: f64) -> Symbol {
-        // Normalise -0.0 to 0.0 so that the two compare equal as symbols.
-        let x = if x == 0.0 { 0.0 } else { x };
-        Symbol::Float(FloatBits(x.to_bits()))
+        // Normalise -0.0 to 0.0 so that the two compare equal as symbols, and every NaN
+        // to one, so that a NaN never lands in the boxed space.
+        let bits = if x == 0.0 {
+            0
+        } else if x.is_nan() {
+            CANONICAL_NAN
+        } else {
+            x.to_bits()
+        };
+        Symbol(NonZeroU64::new(bits ^ BOXED).expect("a float's top bits are never BOXED's"))
+    }
+
+    #[inline]
+    fn kind_bits(self) -> u64 {
+        // Below 2^51 exactly when boxed; a float's stored top bits are never all zero.
+        let x = self.0.get();
+        if x >> 51 == 0 { x >> 48 } else { 0 }
+    }
+
+    /// The symbol as one word: equal symbols give equal words, different ones different
+    /// words (hash keys use it).
+    #[inline]
+    pub fn bits(self) -> u64 {
+        self.0.get()
+    }
+
+    /// The symbol taken apart, to match on.
+    #[inline]
+    pub fn unpack(self) -> Unpacked {
+        let x = self.0.get();
+        let payload = x & PAYLOAD;
+        match self.kind_bits() {
+            KIND_ID => Unpacked::Id(payload as u32),
+            KIND_STR => Unpacked::Str(payload as u32),
+            KIND_INT => Unpacked::Int(((payload << 16) as i64) >> 16),
+            KIND_BIG_INT => {
+                let table = BIG_INTS.read().unwrap_or_else(|e| e.into_inner());
+                Unpacked::Int(table.values[payload as usize])
+            }
+            _ => Unpacked::Float(FloatBits(x ^ BOXED)),
+        }
+    }
+
+    /// The identifier's table index, if this is an identifier.
+    #[inline]
+    pub fn as_id(self) -> Option<u32> {
+        (self.kind_bits() == KIND_ID).then_some(self.0.get() as u32)
+    }
+
+    /// The string's table index, if this is a string constant.
+    #[inline]
+    pub fn as_str_index(self) -> Option<u32> {
+        (self.kind_bits() == KIND_STR).then_some(self.0.get() as u32)
+    }
+
+    /// The value of an integer constant.
+    #[inline]
+    pub fn as_int(self) -> Option<i64> {
+        match self.unpack() {
+            Unpacked::Int(i) => Some(i),
+            _ => None,
+        }
     }
 
     /// Whether this is an identifier.
+    #[inline]
     pub fn is_id(self) -> bool {
-        matches!(self, Symbol::Id(_))
+        self.kind_bits() == KIND_ID
     }
 
     /// The numeric value of an integer or float symbol.
+    #[inline]
     pub fn as_f64(self) -> Option<f64> {
-        match self {
-            Symbol::Int(i) => Some(i as f64),
-            Symbol::Float(f) => Some(f.get()),
+        match self.unpack() {
+            Unpacked::Int(i) => Some(i as f64),
+            Unpacked::Float(f) => Some(f.get()),
             _ => None,
         }
     }
 
     /// The kind of symbol, for Soar's `<=>` (same type) test.
+    #[inline]
     pub fn kind(self) -> SymbolKind {
-        match self {
-            Symbol::Id(_) => SymbolKind::Id,
-            Symbol::Str(_) => SymbolKind::Str,
-            Symbol::Int(_) => SymbolKind::Int,
-            Symbol::Float(_) => SymbolKind::Float,
+        match self.kind_bits() {
+            KIND_ID => SymbolKind::Id,
+            KIND_STR => SymbolKind::Str,
+            KIND_INT | KIND_BIG_INT => SymbolKind::Int,
+            _ => SymbolKind::Float,
         }
+    }
+}
+
+impl From<Unpacked> for Symbol {
+    fn from(u: Unpacked) -> Symbol {
+        match u {
+            Unpacked::Id(i) => Symbol::id(i),
+            Unpacked::Str(i) => Symbol::string(i),
+            Unpacked::Int(i) => Symbol::int(i),
+            Unpacked::Float(b) => Symbol::float(b.get()),
+        }
+    }
+}
+
+/// Prints as the enum it was: `Id(3)`, `Str(0)`, `Int(-2)`, `Float(FloatBits(..))`.
+impl fmt::Debug for Symbol {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Debug::fmt(&self.unpack(), f)
+    }
+}
+
+/// The order of [`Unpacked`]: identifiers, strings, integers, floats, each by payload
+/// (for maps and canonical listings; Soar's relational tests use [`compare`]).
+impl Ord for Symbol {
+    fn cmp(&self, other: &Symbol) -> Ordering {
+        if self == other {
+            return Ordering::Equal;
+        }
+        self.unpack().cmp(&other.unpack())
+    }
+}
+
+impl PartialOrd for Symbol {
+    fn partial_cmp(&self, other: &Symbol) -> Option<Ordering> {
+        Some(self.cmp(other))
     }
 }
 
@@ -114,17 +306,17 @@ impl Symbols {
     /// The string symbol for `text`, interning it on first use.
     pub fn str(&mut self, text: &str) -> Symbol {
         if let Some(&i) = self.string_index.get(text) {
-            return Symbol::Str(i);
+            return Symbol::string(i);
         }
         let i = self.strings.len() as u32;
         self.strings.push(text.to_owned());
         self.string_index.insert(text.to_owned(), i);
-        Symbol::Str(i)
+        Symbol::string(i)
     }
 
     /// The string symbol for `text` if it was ever interned.
     pub fn find_str(&self, text: &str) -> Option<Symbol> {
-        self.string_index.get(text).map(|&i| Symbol::Str(i))
+        self.string_index.get(text).map(|&i| Symbol::string(i))
     }
 
     /// The text of a string symbol.
@@ -141,11 +333,11 @@ impl Symbols {
         let packed = (self.counters[slot] << 8) | ((slot as u64) << 2);
         if let Some(i) = self.free_ids.pop() {
             self.ids[i as usize] = packed;
-            return Symbol::Id(i);
+            return Symbol::id(i);
         }
         let i = self.ids.len() as u32;
         self.ids.push(packed);
-        Symbol::Id(i)
+        Symbol::id(i)
     }
 
     /// Give back the table entry of an identifier nothing refers to any more: a later
@@ -153,7 +345,7 @@ impl Symbols {
     /// only the name counters keep growing). The caller guarantees that no `Symbol` for it
     /// is held anywhere.
     pub fn release_id(&mut self, id: Symbol) {
-        if let Symbol::Id(i) = id {
+        if let Some(i) = id.as_id() {
             debug_assert!(!self.free_ids.contains(&i), "identifier released twice");
             self.free_ids.push(i);
         }
@@ -172,7 +364,7 @@ impl Symbols {
 
     /// Mark an identifier as a goal (state) and/or impasse.
     pub fn mark(&mut self, id: Symbol, goal: bool, impasse: bool) {
-        if let Symbol::Id(i) = id {
+        if let Some(i) = id.as_id() {
             let x = &mut self.ids[i as usize];
             *x = (*x & !3) | u64::from(goal) | (u64::from(impasse) << 1);
         }
@@ -180,12 +372,12 @@ impl Symbols {
 
     /// Whether `s` is a goal identifier.
     pub fn is_goal(&self, s: Symbol) -> bool {
-        matches!(s, Symbol::Id(i) if self.ids[i as usize] & 1 != 0)
+        s.as_id().is_some_and(|i| self.ids[i as usize] & 1 != 0)
     }
 
     /// Whether `s` is an impasse identifier.
     pub fn is_impasse(&self, s: Symbol) -> bool {
-        matches!(s, Symbol::Id(i) if self.ids[i as usize] & 2 != 0)
+        s.as_id().is_some_and(|i| self.ids[i as usize] & 2 != 0)
     }
 
     /// Size of the identifier table (live identifiers and free entries).
@@ -208,8 +400,8 @@ impl Symbols {
 
     /// The symbol as plain text, strings without quoting (what `(write)` prints).
     pub fn to_text(&self, s: Symbol) -> String {
-        match s {
-            Symbol::Str(i) => self.text(i).to_owned(),
+        match s.unpack() {
+            Unpacked::Str(i) => self.text(i).to_owned(),
             _ => self.display(s).to_string(),
         }
     }
@@ -228,12 +420,12 @@ pub struct SymbolDisplay<'a> {
 
 impl fmt::Display for SymbolDisplay<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.sym {
-            Symbol::Id(i) => {
+        match self.sym.unpack() {
+            Unpacked::Id(i) => {
                 let info = self.table.id_info(i);
                 write!(f, "{}{}", info.letter, info.number)
             }
-            Symbol::Str(i) => {
+            Unpacked::Str(i) => {
                 let t = self.table.text(i);
                 if needs_bars(t) {
                     write!(f, "|{t}|")
@@ -241,8 +433,8 @@ impl fmt::Display for SymbolDisplay<'_> {
                     f.write_str(t)
                 }
             }
-            Symbol::Int(i) => write!(f, "{i}"),
-            Symbol::Float(x) => write!(f, "{}", format_float(x.get())),
+            Unpacked::Int(i) => write!(f, "{i}"),
+            Unpacked::Float(x) => write!(f, "{}", format_float(x.get())),
         }
     }
 }
@@ -281,12 +473,95 @@ pub fn needs_bars(t: &str) -> bool {
 /// Soar's relational comparison: numbers compare numerically across int and float, strings
 /// lexically; other pairs are unordered (`None`), so every ordering test fails on them.
 pub fn compare(table: &Symbols, a: Symbol, b: Symbol) -> Option<Ordering> {
-    match (a, b) {
-        (Symbol::Int(x), Symbol::Int(y)) => Some(x.cmp(&y)),
-        (Symbol::Str(x), Symbol::Str(y)) => Some(table.text(x).cmp(table.text(y))),
+    match (a.unpack(), b.unpack()) {
+        (Unpacked::Int(x), Unpacked::Int(y)) => Some(x.cmp(&y)),
+        (Unpacked::Str(x), Unpacked::Str(y)) => Some(table.text(x).cmp(table.text(y))),
         _ => match (a.as_f64(), b.as_f64()) {
             (Some(x), Some(y)) => x.partial_cmp(&y),
             _ => None,
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Any symbol as the enum it stands for: every kind, integers near and beyond the
+    /// payload's ±2⁴⁷ and at i64's ends, floats of every bit pattern (NaNs and -0.0 too).
+    fn unpacked() -> impl Strategy<Value = Unpacked> {
+        prop_oneof![
+            any::<u32>().prop_map(Unpacked::Id),
+            any::<u32>().prop_map(Unpacked::Str),
+            any::<i64>().prop_map(Unpacked::Int),
+            (-3i64..3).prop_map(|d| Unpacked::Int((1 << 47) + d)),
+            (-3i64..3).prop_map(|d| Unpacked::Int(-(1 << 47) + d)),
+            prop_oneof![Just(i64::MIN), Just(i64::MAX), Just(0), Just(-1)].prop_map(Unpacked::Int),
+            any::<u64>().prop_map(|b| Unpacked::Float(FloatBits(b))),
+            prop_oneof![
+                Just(0.0f64),
+                Just(-0.0),
+                Just(f64::NAN),
+                Just(-f64::NAN),
+                Just(f64::INFINITY)
+            ]
+            .prop_map(|x| Unpacked::Float(FloatBits(x.to_bits()))),
+        ]
+    }
+
+    /// The float a symbol made from `u` holds: -0.0 is 0.0 and every NaN one NaN.
+    fn normal(u: Unpacked) -> Unpacked {
+        match u {
+            Unpacked::Float(b) if b.get() == 0.0 => Unpacked::Float(FloatBits(0)),
+            Unpacked::Float(b) if b.get().is_nan() => Unpacked::Float(FloatBits(CANONICAL_NAN)),
+            u => u,
+        }
+    }
+
+    proptest! {
+        /// One word loses nothing: a symbol unpacks to what it was made from, its kind and
+        /// numeric value are the enum's, and equality, order and `Debug` are the enum's.
+        #[test]
+        fn a_symbol_is_the_enum_it_packs(a in unpacked(), b in unpacked()) {
+            let (sa, sb) = (Symbol::from(a), Symbol::from(b));
+            let (na, nb) = (normal(a), normal(b));
+            prop_assert_eq!(sa.unpack(), na);
+            prop_assert_eq!(sa == sb, na == nb);
+            prop_assert_eq!(sa.bits() == sb.bits(), na == nb);
+            prop_assert_eq!(sa.cmp(&sb), na.cmp(&nb));
+            prop_assert_eq!(format!("{sa:?}"), format!("{na:?}"));
+            let kind = match na {
+                Unpacked::Id(_) => SymbolKind::Id,
+                Unpacked::Str(_) => SymbolKind::Str,
+                Unpacked::Int(_) => SymbolKind::Int,
+                Unpacked::Float(_) => SymbolKind::Float,
+            };
+            prop_assert_eq!(sa.kind(), kind);
+            prop_assert_eq!(sa.is_id(), matches!(na, Unpacked::Id(_)));
+            match na {
+                Unpacked::Id(i) => prop_assert_eq!(sa.as_id(), Some(i)),
+                Unpacked::Str(i) => prop_assert_eq!(sa.as_str_index(), Some(i)),
+                Unpacked::Int(i) => {
+                    prop_assert_eq!(sa.as_int(), Some(i));
+                    prop_assert_eq!(sa.as_f64(), Some(i as f64));
+                }
+                Unpacked::Float(f) => {
+                    prop_assert_eq!(sa.as_f64().map(f64::to_bits), Some(f.0));
+                    prop_assert_eq!(sa.as_int(), None);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn one_and_one_point_zero_stay_different_symbols_and_an_option_is_one_word() {
+        assert_ne!(Symbol::int(1), Symbol::float(1.0));
+        assert_eq!(Symbol::float(-0.0), Symbol::float(0.0));
+        assert_eq!(Symbol::int(i64::MAX), Symbol::int(i64::MAX));
+        assert_ne!(Symbol::int(i64::MAX), Symbol::int(i64::MAX - 1));
+        assert_eq!(std::mem::size_of::<Symbol>(), 8);
+        assert_eq!(std::mem::size_of::<Option<Symbol>>(), 8);
+        assert_eq!(Symbol::small_int(-5), Symbol::int(-5));
     }
 }

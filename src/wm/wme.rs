@@ -153,22 +153,22 @@ mod tests {
     #[test]
     fn removed_wmes_are_gone_and_their_slots_reused_with_new_timetags() {
         let mut wm = WorkingMemory::default();
-        let (s, a) = (Symbol::Id(1), Symbol::Str(2));
-        let w1 = wm.add(s, a, Symbol::Int(1), false);
-        let w2 = wm.add(s, a, Symbol::Int(2), true);
+        let (s, a) = (Symbol::id(1), Symbol::string(2));
+        let w1 = wm.add(s, a, Symbol::int(1), false);
+        let w2 = wm.add(s, a, Symbol::int(2), true);
         assert_eq!(wm.wme(w1).timetag, 1);
-        assert_eq!(wm.remove(w1).map(|w| w.value), Some(Symbol::Int(1)));
+        assert_eq!(wm.remove(w1).map(|w| w.value), Some(Symbol::int(1)));
         // Gone for every reader but `wme`, which only takes live indices.
         assert!(wm.get(w1).is_none());
         assert_eq!(wm.remove(w1), None);
         assert_eq!(wm.len(), 1);
         assert_eq!(wm.iter().map(|(w, _)| w).collect::<Vec<_>>(), [w2]);
         // The slot is reused; the timetag is not.
-        let w3 = wm.add(s, a, Symbol::Int(3), false);
+        let w3 = wm.add(s, a, Symbol::int(3), false);
         assert_eq!(w3, w1);
         assert_eq!(
             wm.get(w3).map(|w| (w.value, w.timetag)),
-            Some((Symbol::Int(3), 3))
+            Some((Symbol::int(3), 3))
         );
         assert_eq!((wm.len(), wm.capacity(), wm.next_timetag()), (2, 2, 4));
     }
