@@ -878,11 +878,11 @@ impl Agent {
             let q = self.pref(*q);
             if q.level == level
                 && let Some(i) = q.inst
-                && let Some(inst) = self.insts.get(&i.0)
+                && let Some(inst) = self.insts.get(&i.key())
                 && !inst.gds_done
-                && !roots.contains(&i.0)
+                && !roots.contains(&i.key())
             {
-                roots.push(i.0);
+                roots.push(i.key());
             }
         }
         for k in &roots {
@@ -924,7 +924,7 @@ impl Agent {
                     .iter()
                     .map(|q| self.pref(*q))
                     .filter(|q| q.value == value)
-                    .filter_map(|q| q.inst.map(|i| (i.0, q.level)))
+                    .filter_map(|q| q.inst.map(|i| (i.key(), q.level)))
                     .collect();
                 for (i, l) in cands {
                     if let Some(inst) = self.insts.get_mut(&i)
@@ -1312,12 +1312,12 @@ impl Agent {
                                 value: val,
                                 referent: rf,
                                 o_supported: p.o,
-                                inst: Some(InstId(key)),
+                                inst: Some(InstId::new(key)),
                                 level,
                                 production: prod_idx as u32,
                                 in_tm: false,
                                 slot: u32::MAX,
-                                origin: (p.level > 1).then_some(key),
+                                origin: (p.level > 1).then_some(InstId::new(key)),
                             });
                             made.push(pid);
                         }
@@ -1421,7 +1421,7 @@ impl Agent {
     pub(super) fn free_pref(&mut self, id: PrefId) {
         if let Some(p) = self.prefs[id.0 as usize].take() {
             self.free_prefs.push(id.0);
-            if let Some(o) = p.origin {
+            if let Some(o) = p.origin.map(InstId::key) {
                 self.release_record(o);
             }
         }
@@ -1439,7 +1439,7 @@ impl Agent {
         let retracts_some = inst.prefs.iter().any(|pid| {
             self.prefs[pid.0 as usize]
                 .as_ref()
-                .is_some_and(|p| p.inst == Some(InstId(key)) && p.in_tm && !p.o_supported)
+                .is_some_and(|p| p.inst == Some(InstId::new(key)) && p.in_tm && !p.o_supported)
         });
         if retracts_some
             && self.tracer.wants(3)
@@ -1457,7 +1457,7 @@ impl Agent {
             let Some(p) = self.prefs[pid.0 as usize].as_ref() else {
                 continue;
             };
-            if p.inst != Some(InstId(key)) {
+            if p.inst != Some(InstId::new(key)) {
                 continue;
             }
             if p.o_supported && p.in_tm {
@@ -1725,7 +1725,9 @@ impl Agent {
                         if self.pref(q).value == value {
                             self.remove_pref_from_tm(q);
                             let qi = self.pref(q).inst;
-                            if qi.is_none() || !qi.is_some_and(|i| self.insts.contains_key(&i.0)) {
+                            if qi.is_none()
+                                || !qi.is_some_and(|i| self.insts.contains_key(&i.key()))
+                            {
                                 self.free_pref(q);
                             }
                         }

@@ -253,7 +253,7 @@ impl Agent {
                     self.remove_pref_from_tm(p);
                 }
                 let inst = self.pref(p).inst;
-                if inst.is_none_or(|i| !self.insts.contains_key(&i.0)) {
+                if inst.is_none_or(|i| !self.insts.contains_key(&i.key())) {
                     self.free_pref(p);
                 }
             }

@@ -160,18 +160,34 @@ impl PrefLists {
     }
 }
 
-/// An instantiation's handle.
+/// An instantiation's handle: its key (see `Agent::match_key`), stored plus one so that
+/// `Option<InstId>` is one word (a preference holds two).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct InstId(pub u64);
+pub struct InstId(std::num::NonZeroU64);
+
+impl InstId {
+    /// The handle of the instantiation (or justification, or record) with key `key`.
+    #[inline]
+    pub fn new(key: u64) -> InstId {
+        InstId(std::num::NonZeroU64::new(key.wrapping_add(1)).expect("a key below u64::MAX"))
+    }
+
+    /// Its key.
+    #[inline]
+    pub fn key(self) -> u64 {
+        self.0.get() - 1
+    }
+}
 
 /// A preference `(id ^attr value type [referent])`.
 ///
-/// Laid out by use (80 bytes): the fields that deciding a slot and taking a preference
-/// out of it read come first, in the first 64 bytes; the referent and the instantiation
-/// and record it came from, read less often, follow. Manners holds tens of thousands of
-/// preferences, created and read in passes too large for the cache, so the lines a
-/// preference spans are what its reads cost. (Aligning records to 64 bytes, 128 apiece,
-/// missed more: fewer records per line.)
+/// Laid out by use, 64 bytes (one-word symbols, and handles with a niche so that their
+/// `Option`s are a word): the fields that deciding a slot and taking a preference out of
+/// it read come first; the referent and the instantiation and record it came from, read
+/// less often, follow. Manners holds tens of thousands of preferences, created and read in
+/// passes too large for the cache, so the lines a preference spans are what its reads
+/// cost. (Aligning records to 64 bytes when they were 112, 128 apiece, missed more: fewer
+/// records per line.)
 #[derive(Clone, Debug)]
 #[repr(C)]
 pub struct Pref {
@@ -201,7 +217,7 @@ pub struct Pref {
     pub inst: Option<InstId>,
     /// The record of the substate instantiation (or justification) that made it, for
     /// backtracing; it outlives the instantiation's retraction (see `results.rs`).
-    pub origin: Option<u64>,
+    pub origin: Option<InstId>,
 }
 
 /// A non-context slot keeps up to this many changed values between decisions; beyond,
@@ -767,7 +783,7 @@ mod tests {
         ] {
             assert!(e <= 64, "a hot field ends at byte {e}");
         }
-        assert_eq!(size_of::<Option<Pref>>(), 80);
+        assert_eq!(size_of::<Option<Pref>>(), 64);
     }
 
     #[test]

@@ -184,7 +184,7 @@ impl Agent {
             let _ = level;
             let trace = self
                 .supporting_pref(w, self.level_of(id))
-                .and_then(|p| self.pref(p).origin)
+                .and_then(|p| self.pref(p).origin.map(InstId::key))
                 .filter(|o| self.records.contains_key(o));
             if let Some(t) = trace {
                 self.records.get_mut(&t).expect("record").refs += 1;
@@ -422,7 +422,7 @@ impl Agent {
         }
         let mut origins: Vec<u64> = Vec::new();
         for r in &results {
-            if let Some(o) = self.pref(*r).origin
+            if let Some(o) = self.pref(*r).origin.map(InstId::key)
                 && !origins.contains(&o)
             {
                 origins.push(o);
@@ -534,8 +534,8 @@ impl Agent {
             let p = self.pref(*r).clone();
             let c = self.alloc_pref(Pref {
                 o_supported: o,
-                inst: Some(InstId(jkey)),
-                origin: Some(jkey),
+                inst: Some(InstId::new(jkey)),
+                origin: Some(InstId::new(jkey)),
                 level: jlevel,
                 in_tm: false,
                 slot: u32::MAX,
