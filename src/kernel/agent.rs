@@ -725,7 +725,7 @@ impl Agent {
         if self.tracer.wants(4) {
             let e = Event::Wme {
                 add: true,
-                timetag: self.wm.wme(w).timetag,
+                timetag: self.wm.wme(w).timetag(),
                 text: self.wme_text(w),
             };
             self.tracer.emit(&e);
@@ -781,7 +781,7 @@ impl Agent {
             if self.tracer.wants(4) {
                 let e = Event::Wme {
                     add: false,
-                    timetag: self.wm.wme(w).timetag,
+                    timetag: self.wm.wme(w).timetag(),
                     text: self.wme_text(w),
                 };
                 self.tracer.emit(&e);
@@ -815,7 +815,7 @@ impl Agent {
             for &w in removes.iter().rev() {
                 self.set_buffered(w, 0);
                 let Some(wme) = self.wm.get(w) else { continue };
-                let tt = wme.timetag;
+                let tt = wme.timetag();
                 // A justification whose ground goes retracts (at its goal's level).
                 if !self.justified_by.is_empty()
                     && let Some(deps) = self.justified_by.remove(&tt)
@@ -903,7 +903,7 @@ impl Agent {
             let token = inst.token.clone();
             for w in token.iter() {
                 let Some(wme) = self.wm.get(*w) else { continue };
-                let (tt, id, attr, value) = (wme.timetag, wme.id, wme.attr, wme.value);
+                let (tt, id, attr, value) = (wme.timetag(), wme.id, wme.attr, wme.value);
                 let wl = self.level_of(id);
                 let pref = self.supporting_pref(*w, level);
                 if pref.is_none() || wl < level {
@@ -950,7 +950,7 @@ impl Agent {
             return;
         }
         let Some(wme) = self.wm.get(w) else { return };
-        let tt = wme.timetag;
+        let tt = wme.timetag();
         let Some(g) = (1..self.goals.len())
             .find(|g| self.goals[*g].gds.as_ref().is_some_and(|s| s.contains(&tt)))
         else {
@@ -978,7 +978,7 @@ impl Agent {
             self.syms.display(w.id),
             self.syms.display(w.attr),
             self.syms.display(w.value),
-            if w.acceptable { " +" } else { "" }
+            if w.acceptable() { " +" } else { "" }
         )
     }
 
@@ -1007,8 +1007,8 @@ impl Agent {
             .into_iter()
             .flatten()
             .map(|&i| (i, self.wm.wme(i)))
-            .filter(|(_, w)| !w.acceptable)
-            .map(|(i, w)| (w.timetag, w.attr, w.value, i))
+            .filter(|(_, w)| !w.acceptable())
+            .map(|(i, w)| (w.timetag(), w.attr, w.value, i))
             .collect();
         v.sort_by_key(|x| x.0);
         v.into_iter().map(|(_, a, b, c)| (a, b, c)).collect()
@@ -1133,7 +1133,7 @@ impl Agent {
         let (mut lowest, mut lowest_level, mut tests_operator) = (None, 0, false);
         for w in wmes {
             let w = wm.wme(*w);
-            tests_operator |= w.attr == self.known.operator && !w.acceptable;
+            tests_operator |= w.attr == self.known.operator && !w.acceptable();
             if self.syms.is_goal(w.id) {
                 let l = self.level_of(w.id);
                 if lowest.is_none() || l > lowest_level {
@@ -1147,7 +1147,7 @@ impl Agent {
         let (mut o, mut op_elab) = (false, false);
         for w in wmes {
             let w = wm.wme(*w);
-            if w.attr == self.known.operator && !w.acceptable && w.id == lowest {
+            if w.attr == self.known.operator && !w.acceptable() && w.id == lowest {
                 // Each action's identifier against the selected operator (the actions'
                 // identifiers without repeats: the verdict is the same).
                 for s in p.action_ids.iter() {

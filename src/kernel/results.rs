@@ -56,7 +56,7 @@ impl NegCond {
     /// Whether WME `(id attr value)` is one the negation forbids.
     pub(super) fn forbids(&self, w: &crate::wm::Wme, syms: &crate::wm::Symbols) -> bool {
         w.id == self.id
-            && w.acceptable == self.pattern.acceptable
+            && w.acceptable() == self.pattern.acceptable
             && [&self.pattern.attr, &self.pattern.value]
                 .into_iter()
                 .zip([w.attr, w.value])
@@ -178,7 +178,7 @@ impl Agent {
         for &w in token {
             let Some(wme) = self.wm.get(w) else { continue };
             let (id, attr, value, acceptable, timetag) =
-                (wme.id, wme.attr, wme.value, wme.acceptable, wme.timetag);
+                (wme.id, wme.attr, wme.value, wme.acceptable(), wme.timetag());
             // Soar keeps `wme->preference` for every condition: a WME above the goal now
             // may be local to the goal of a justification made later (bottom-up).
             let _ = level;
@@ -394,10 +394,10 @@ impl Agent {
                 let slot = &self.slots[self.goals[g - 1].slot];
                 if let Some((_, w)) = slot.acceptable_wmes.iter().find(|(v, _)| *v == c.value)
                     && let Some(wme) = self.wm.get(*w)
-                    && seen_tt.insert(wme.timetag)
+                    && seen_tt.insert(wme.timetag())
                 {
                     grounds.push(Cond {
-                        timetag: wme.timetag,
+                        timetag: wme.timetag(),
                         wme: *w,
                         id: wme.id,
                         attr: wme.attr,
@@ -499,7 +499,7 @@ impl Agent {
         // Soar asserts an i-supported justification's clones only if it still matches.
         let matches = grounds
             .iter()
-            .all(|c| self.wm.get(c.wme).is_some_and(|w| w.timetag == c.timetag))
+            .all(|c| self.wm.get(c.wme).is_some_and(|w| w.timetag() == c.timetag))
             && !negs.iter().any(|n| {
                 self.wmes_of.get(&n.id).is_some_and(|ws| {
                     ws.iter()

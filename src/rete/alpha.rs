@@ -114,7 +114,7 @@ impl AmemSpec {
     /// Whether `w` passes every test (constants included).
     pub(crate) fn accepts(&self, w: &Wme, syms: &Symbols) -> bool {
         let f = fields(w);
-        w.acceptable == self.acceptable
+        w.acceptable() == self.acceptable
             && (0..3).all(|i| self.consts[i].is_none_or(|c| c == f[i]))
             && self.passes(w, syms)
     }
@@ -260,7 +260,7 @@ impl AlphaNet {
         for &m in &self.used_masks {
             if let Some(list) = self
                 .dispatch
-                .get(&dispatch_key(m, wme.acceptable, masked(f, m)))
+                .get(&dispatch_key(m, wme.acceptable(), masked(f, m)))
             {
                 for &a in list {
                     if self.amems[a].spec.passes(wme, syms) {

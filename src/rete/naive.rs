@@ -213,7 +213,7 @@ fn search(
 /// variable. Relational tests with unbound operands are checked again by [`all_hold`]
 /// once every pattern has its WME.
 fn unify(p: &Pattern, w: &Wme, syms: &Symbols, b: &mut [Option<Symbol>]) -> bool {
-    if p.acceptable != w.acceptable {
+    if p.acceptable != w.acceptable() {
         return false;
     }
     for (tests, val) in p.fields().into_iter().zip([w.id, w.attr, w.value]) {

@@ -15,7 +15,7 @@
 //! let name = syms.str("name");
 //! let hanoi = syms.str("hanoi");
 //! let w = wm.add(s1, name, hanoi, false);
-//! assert_eq!(wm.get(w).unwrap().timetag, 1);
+//! assert_eq!(wm.get(w).unwrap().timetag(), 1);
 //! assert_eq!(syms.display(s1).to_string(), "S1");
 //! wm.remove(w);
 //! assert!(wm.get(w).is_none());
