@@ -1,8 +1,8 @@
 //! Interned symbols: string constants, integers, floats and identifiers such as `S1`.
 //!
-//! A [`Symbol`] is a small `Copy` value; strings and identifiers are indices into the
-//! [`Symbols`] table, so equality and hashing never touch text. Integers and floats are
-//! stored inline. As in Soar, `1` and `1.0` are different symbols for equality tests, while
+//! A [`Symbol`] is one `Copy` word; strings and identifiers are indices into the
+//! [`Symbols`] table, so equality and hashing never touch text. Floats and integers within
+//! ±2⁴⁷ are stored inline, larger integers in a process-wide table. As in Soar, `1` and `1.0` are different symbols for equality tests, while
 //! relational tests (`<`, `>=`, ...) compare numbers across the two kinds.
 
 use std::cmp::Ordering;
