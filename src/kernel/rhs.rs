@@ -182,30 +182,34 @@ pub fn call(name: &str, args: &[Symbol], cx: &mut FnCtx) -> Result<Option<Symbol
             };
             Symbol::float(num(*a, name)?.atan2(num(*b, name)?))
         }
-        "int" => match one(name)?.unpack() {
-            Unpacked::Int(i) => Symbol::int(i),
-            Unpacked::Float(f) => Symbol::int(f.get().trunc() as i64),
-            u => {
-                let s = Symbol::from(u);
-                let t = text(cx, s);
-                match t.trim().parse::<f64>() {
-                    Ok(x) => Symbol::int(x.trunc() as i64),
-                    Err(_) => return Err(format!("(int) cannot convert {t}")),
+        "int" => {
+            let s = one(name)?;
+            match s.unpack() {
+                Unpacked::Int(_) => s,
+                Unpacked::Float(f) => Symbol::int(f.get().trunc() as i64),
+                _ => {
+                    let t = text(cx, s);
+                    match t.trim().parse::<f64>() {
+                        Ok(x) => Symbol::int(x.trunc() as i64),
+                        Err(_) => return Err(format!("(int) cannot convert {t}")),
+                    }
                 }
             }
-        },
-        "float" => match one(name)?.unpack() {
-            Unpacked::Int(i) => Symbol::float(i as f64),
-            Unpacked::Float(f) => Symbol::float(f.get()),
-            u => {
-                let s = Symbol::from(u);
-                let t = text(cx, s);
-                match t.trim().parse::<f64>() {
-                    Ok(x) => Symbol::float(x),
-                    Err(_) => return Err(format!("(float) cannot convert {t}")),
+        }
+        "float" => {
+            let s = one(name)?;
+            match s.unpack() {
+                Unpacked::Int(i) => Symbol::float(i as f64),
+                Unpacked::Float(_) => s,
+                _ => {
+                    let t = text(cx, s);
+                    match t.trim().parse::<f64>() {
+                        Ok(x) => Symbol::float(x),
+                        Err(_) => return Err(format!("(float) cannot convert {t}")),
+                    }
                 }
             }
-        },
+        }
         "string" => {
             let s = one(name)?;
             let t = match s.unpack() {

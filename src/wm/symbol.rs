@@ -2,8 +2,9 @@
 //!
 //! A [`Symbol`] is one `Copy` word; strings and identifiers are indices into the
 //! [`Symbols`] table, so equality and hashing never touch text. Floats and integers within
-//! ±2⁴⁷ are stored inline, larger integers in a process-wide table. As in Soar, `1` and `1.0` are different symbols for equality tests, while
-//! relational tests (`<`, `>=`, ...) compare numbers across the two kinds.
+//! ±2⁴⁷ are stored inline, larger integers in a process-wide table. As in Soar, `1` and
+//! `1.0` are different symbols for equality tests, while relational tests (`<`, `>=`, ...)
+//! compare numbers across the two kinds.
 
 use std::cmp::Ordering;
 use std::collections::{BTreeMap, HashMap};
@@ -63,7 +64,9 @@ impl FloatBits {
     }
 }
 
-/// Integers too large for a payload, by position (never freed: they are rare).
+/// Integers too large for a payload, by position. Never freed: it grows by one entry per
+/// distinct integer beyond ±2⁴⁷ a process makes (Soar's own functions make none; `rand-int`
+/// draws 32-bit values), so only arithmetic that runs into such numbers adds to it.
 static BIG_INTS: RwLock<BigInts> = RwLock::new(BigInts {
     values: Vec::new(),
     index: BTreeMap::new(),
