@@ -577,6 +577,10 @@ impl Agent {
 impl Agent {
     /// A WME is being added: a justification whose negated condition it violates retracts.
     pub(super) fn check_negations(&mut self, w: WmeId) {
+        // No justification watches a negation (the usual case): no probe per WME.
+        if self.neg_watch.is_empty() {
+            return;
+        }
         let Some(wme) = self.wm.get(w) else { return };
         let Some(keys) = self.neg_watch.get(&wme.id) else {
             return;

@@ -227,8 +227,19 @@ pub(crate) struct AlphaNet {
     /// Hashed index buckets emptied by WME removals but kept for their key's return;
     /// swept when they outnumber the rest four to one.
     empty: usize,
-    mask_users: [u32; 8],
-    used_masks: Vec<u8>,
+    /// Per combination of constant fields (a dispatch mask): the memories whose
+    /// attribute is not a constant string and so may take a WME of any attribute.
+    general_users: [u32; 8],
+    /// The masks with such memories (bit `m` for mask `m`): probed for every WME.
+    general_masks: u8,
+    /// Per constant string attribute (by string index) and acceptable flag, the masks
+    /// of the memories with that attribute: a WME is probed only on the masks some
+    /// memory for its own attribute uses (a proposal's `(S1 ^operator O1 +)` is looked
+    /// up on none when no rule tests acceptable `^operator` preferences), not on every
+    /// mask in use. A probe skipped this way is one that would have found nothing.
+    attr_masks: Vec<[u8; 2]>,
+    /// How many memories each (string index, acceptable, mask) has, for `attr_masks`.
+    attr_users: FxMap<(u32, bool, u8), u32>,
     by_spec: FxMap<AmemSpec, u32>,
     /// A memory's hashed indexes are filled once it holds more WMEs than this.
     pub hash_at: u32,
@@ -257,10 +268,20 @@ impl AlphaNet {
     ) {
         let start = out.len();
         let f = fields(wme);
-        for &m in &self.used_masks {
+        let acceptable = wme.acceptable();
+        let mut masks = self.general_masks;
+        if let Some(i) = wme.attr.as_str_index()
+            && let Some(by_flag) = self.attr_masks.get(i as usize)
+        {
+            masks |= by_flag[acceptable as usize];
+        }
+        // Lowest mask first, the order of a pass over all masks in use.
+        while masks != 0 {
+            let m = masks.trailing_zeros() as u8;
+            masks &= masks - 1;
             if let Some(list) = self
                 .dispatch
-                .get(&dispatch_key(m, wme.acceptable(), masked(f, m)))
+                .get(&dispatch_key(m, acceptable, masked(f, m)))
             {
                 for &a in list {
                     if self.amems[a].spec.passes(wme, syms) {
@@ -468,13 +489,11 @@ impl AlphaNet {
             all,
         });
         self.amems[a].indexes.push(ix);
-        let m = spec.mask();
         self.dispatch
             .entry(spec.dispatch_key())
             .or_default()
             .push(a);
-        self.mask_users[m as usize] += 1;
-        self.refresh_masks();
+        self.count_mask(&spec, true);
         self.by_spec.insert(spec, a);
         for (w, wme) in live {
             if self.amems[a].spec.accepts(wme, syms) {
@@ -487,10 +506,40 @@ impl AlphaNet {
         a
     }
 
-    fn refresh_masks(&mut self) {
-        self.used_masks = (0..8u8)
-            .filter(|&m| self.mask_users[m as usize] > 0)
-            .collect();
+    /// Count memory spec `spec` in (`add`) or out of the masks `add_wme` probes.
+    fn count_mask(&mut self, spec: &AmemSpec, add: bool) {
+        let m = spec.mask();
+        let attr = spec.consts[1].and_then(Symbol::as_str_index);
+        let step = |n: &mut u32| {
+            if add { *n += 1 } else { *n -= 1 }
+        };
+        match attr {
+            Some(i) => {
+                let n = self.attr_users.entry((i, spec.acceptable, m)).or_insert(0);
+                step(n);
+                let live = *n > 0;
+                if !live {
+                    self.attr_users.remove(&(i, spec.acceptable, m));
+                }
+                if self.attr_masks.len() <= i as usize {
+                    self.attr_masks.resize(i as usize + 1, [0; 2]);
+                }
+                let bits = &mut self.attr_masks[i as usize][spec.acceptable as usize];
+                if live {
+                    *bits |= 1 << m;
+                } else {
+                    *bits &= !(1 << m);
+                }
+            }
+            None => {
+                step(&mut self.general_users[m as usize]);
+                if self.general_users[m as usize] > 0 {
+                    self.general_masks |= 1 << m;
+                } else {
+                    self.general_masks &= !(1 << m);
+                }
+            }
+        }
     }
 
     /// The index of memory `a` on `mask`, made (and filled) if new; counts one more user.
@@ -578,8 +627,7 @@ impl AlphaNet {
                 self.dispatch.remove(&dk);
             }
         }
-        self.mask_users[amem.spec.mask() as usize] -= 1;
-        self.refresh_masks();
+        self.count_mask(&amem.spec, false);
         self.by_spec.remove(&amem.spec);
     }
 }
