@@ -605,3 +605,42 @@ fn joins_below_a_first_pattern_hold_tokens_only_while_their_memory_has_wmes() {
     assert!(w.rete.stats().tokens < live);
     assert!(rules.iter().all(|&r| w.matches(r).is_empty()));
 }
+
+#[test]
+fn an_alpha_memory_is_hashed_only_once_lookups_pass_over_enough_of_it() {
+    // `(<o> ^val <v>)` is joined on its identifier. A hundred WMEs go into its memory while
+    // nothing looks them up: it stays one list, one entry per WME (filing each under its
+    // identifier as well would be a second). Lookups then pass over the whole list each,
+    // until it is hashed: from then on each WME has an entry in the hashed index too, and
+    // a lookup meets its own bucket only.
+    let mut w = World::new();
+    let r = w.rule("<s> ^ptr <o>; <o> ^val <v>");
+    let vals: Vec<WmeId> = (1..=100)
+        .map(|i| w.add(&format!("O{i}"), "val", &i.to_string()))
+        .collect();
+    assert_eq!(
+        w.rete.stats().alpha_entries,
+        100,
+        "no lookup yet: a plain list"
+    );
+    let mut ptrs = Vec::new();
+    for i in 1..=20 {
+        ptrs.push(w.add("S1", "ptr", &format!("O{i}")));
+        assert_eq!(w.matches(r).len(), i, "each pointer finds its value");
+    }
+    // 20 pointer WMEs, 100 value WMEs in the list and 100 more in the hashed index.
+    assert_eq!(
+        w.rete.stats().alpha_entries,
+        220,
+        "hashed after enough lookups"
+    );
+    assert_eq!(
+        w.matches(r),
+        (0..20).map(|i| vec![ptrs[i], vals[i]]).collect::<Vec<_>>()
+    );
+    // Hashed for good: a lookup now makes only its own match.
+    let before = w.rete.stats().counters.left_activations;
+    w.add("S1", "ptr", "O50");
+    assert_eq!(w.rete.stats().counters.left_activations - before, 2);
+    assert_eq!(w.matches(r).len(), 21);
+}

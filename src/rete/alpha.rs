@@ -161,12 +161,18 @@ pub(crate) struct Amem {
     /// Number of beta nodes reading it.
     pub refs: u32,
     /// Whether its hashed indexes hold its WMEs: only once it has outgrown
-    /// [`AlphaNet::hash_at`] (a few WMEs are cheaper to pass over than to file by key);
-    /// until then a lookup gets the plain list, to be filtered by key.
+    /// [`AlphaNet::hash_at`] (a few WMEs are cheaper to pass over than to file by key) and
+    /// lookups have passed over enough of them ([`AlphaNet::note_lookup`]); until then a
+    /// lookup gets the plain list, to be filtered by key. Once hashed, hashed for good.
     pub hashed: bool,
     /// The joins below a first-pattern join that read it and are left-unlinked while it
     /// is empty (see [`crate::rete::beta::Node::left_unlinked`]).
     pub waiting: Vec<u32>,
+    /// While it is an unhashed list past [`AlphaNet::hash_at`]: the entries lookups have
+    /// passed over (see [`AlphaNet::note_lookup`]).
+    pub passed_over: u64,
+    /// The WMEs filed in it while an unhashed list past the threshold.
+    pub filed: u64,
 }
 
 /// One index of an alpha memory: its WMEs bucketed by the fields in `mask`.
@@ -208,6 +214,10 @@ pub(crate) struct ABucket {
     pub len: u32,
 }
 
+/// How many entries lookups may pass over in an unhashed alpha memory, per WME hashing it
+/// would file, before it is hashed (see [`AlphaNet::note_lookup`]).
+pub(crate) const HASH_PAYBACK: u64 = 4;
+
 /// The alpha network.
 #[derive(Default)]
 pub(crate) struct AlphaNet {
@@ -241,7 +251,8 @@ pub(crate) struct AlphaNet {
     /// How many memories each (string index, acceptable, mask) has, for `attr_masks`.
     attr_users: FxMap<(u32, bool, u8), u32>,
     by_spec: FxMap<AmemSpec, u32>,
-    /// A memory's hashed indexes are filled once it holds more WMEs than this.
+    /// A memory's hashed indexes are filled once it holds more WMEs than this and its
+    /// lookups have passed over enough of them (at once, for 0).
     pub hash_at: u32,
     /// The memories with left-unlinking nodes whose WME count went from 0 to 1 or from 1
     /// to 0 in the current call (see [`Amem::waiting`]); the network takes them.
@@ -340,7 +351,11 @@ impl AlphaNet {
             self.flipped.push(a);
         }
         if !m.hashed && m.count > self.hash_at {
-            self.hash_memory(a, wm);
+            if self.hash_at == 0 {
+                self.hash_memory(a, wm);
+            } else {
+                m.filed += 1;
+            }
         }
         let n = if self.amems[a].hashed {
             self.amems[a].indexes.len()
@@ -351,6 +366,24 @@ impl AlphaNet {
             let index = self.amems[a].indexes[i];
             self.insert_entry(index, w, wme);
         }
+    }
+
+    /// A join is about to pass over the `count` WMEs of memory `a`, an unhashed list past
+    /// the threshold: hash it once the lookups have passed over more entries than
+    /// [`HASH_PAYBACK`] times what hashing would file (its WMEs now and those filed since
+    /// it grew past the threshold). Filing a WME in a hashed index costs a bucket probe,
+    /// often a new bucket and its removal later; passing one over costs a comparison. A
+    /// memory many WMEs go through and few lookups read (Manners' operator augmentations,
+    /// read once per application) stays a list; one read at every token (Hanoi's holds,
+    /// Arithmetic's columns) is hashed after a few lookups. Returns whether it hashed.
+    pub(crate) fn note_lookup(&mut self, a: u32, wm: &WorkingMemory) -> bool {
+        let m = &mut self.amems[a];
+        m.passed_over += m.count as u64;
+        if m.passed_over > HASH_PAYBACK * (m.filed + m.count as u64) {
+            self.hash_memory(a, wm);
+            return true;
+        }
+        false
     }
 
     /// Fill memory `a`'s hashed indexes with the WMEs it holds; from now on they are kept.
@@ -480,6 +513,8 @@ impl AlphaNet {
             refs: 1,
             hashed: false,
             waiting: Vec::new(),
+            passed_over: 0,
+            filed: 0,
         });
         let all = self.buckets.alloc(ABucket { head: NONE, len: 0 });
         let ix = self.indexes.alloc(AIndex {

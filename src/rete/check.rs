@@ -134,7 +134,7 @@ impl Rete {
                     amem.count
                 ));
             }
-            if !amem.hashed && amem.count > self.alpha.hash_at {
+            if !amem.hashed && amem.count > self.alpha.hash_at && self.alpha.hash_at == 0 {
                 return Err(format!("alpha memory {a}: {n} WMEs, not hashed"));
             }
             // Each hashed index holds every WME once, in the bucket of its key, once the

@@ -10,7 +10,7 @@ use super::beta::Kind;
 use super::network::Rete;
 use super::store::NONE;
 use super::token::DOOMED;
-use crate::wm::{Symbol, WmeId};
+use crate::wm::{Symbol, WmeId, WorkingMemory};
 
 impl Rete {
     /// Whether WME fields `f` pass the non-key tests of join or negative `node` against
@@ -28,16 +28,27 @@ impl Rete {
     /// WMEs must still be checked on (0: none; the join's mask while the alpha memory is a
     /// plain list, not yet hashed).
     #[inline(always)]
-    pub(crate) fn right_bucket(&self, node: u32, key: &Key) -> Option<(u32, u8)> {
+    pub(crate) fn right_bucket(
+        &mut self,
+        node: u32,
+        key: &Key,
+        wm: &WorkingMemory,
+    ) -> Option<(u32, u8)> {
         let s = self.nodes[node].spec()?;
-        let amem = &self.alpha.amems[s.amem];
+        let (a, mask, index) = (s.amem, s.mask, s.index);
+        let amem = &self.alpha.amems[a];
         if amem.count == 0 {
             return None;
         }
-        if s.mask != 0 && !amem.hashed {
-            return Some((self.alpha.indexes[amem.indexes[0]].all, s.mask));
+        // An unhashed list: pass it, filtered by key, unless this lookup has it hashed.
+        if mask != 0
+            && !amem.hashed
+            && (amem.count <= self.alpha.hash_at || !self.alpha.note_lookup(a, wm))
+        {
+            let amem = &self.alpha.amems[a];
+            return Some((self.alpha.indexes[amem.indexes[0]].all, mask));
         }
-        self.alpha.bucket(s.index, key).map(|b| (b, 0))
+        self.alpha.bucket(index, key).map(|b| (b, 0))
     }
 
     /// The left-memory bucket of `node` for a WME with fields `f`.
@@ -59,7 +70,7 @@ impl Rete {
     pub(crate) fn join_left(&mut self, node: u32, t: u32, cx: &Ctx) {
         let key = self.left_key(node, t, cx.wm);
         self.mem_insert(node, t, &key, cx.wm);
-        let Some((b, filter)) = self.right_bucket(node, &key) else {
+        let Some((b, filter)) = self.right_bucket(node, &key, cx.wm) else {
             return;
         };
         let skip_doomed = !self.nodes[node].in_subnetwork;
@@ -115,7 +126,7 @@ impl Rete {
         for t in self.memory(parent) {
             if is_join {
                 let key = self.left_key(parent, t, cx.wm);
-                let Some((b, filter)) = self.right_bucket(parent, &key) else {
+                let Some((b, filter)) = self.right_bucket(parent, &key, cx.wm) else {
                     continue;
                 };
                 let mut e = self.alpha.buckets[b].head;

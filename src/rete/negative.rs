@@ -17,7 +17,7 @@ impl Rete {
         let key = self.left_key(node, t, cx.wm);
         self.mem_insert(node, t, &key, cx.wm);
         let mut count = 0;
-        if let Some((b, filter)) = self.right_bucket(node, &key) {
+        if let Some((b, filter)) = self.right_bucket(node, &key, cx.wm) {
             let mut e = self.alpha.buckets[b].head;
             while e != NONE {
                 let w = self.alpha.entries[e].wme;

@@ -167,14 +167,17 @@ impl Rete {
         self.canonical = on;
     }
 
-    /// Hash a join or negative node's memory on its join key, and an alpha memory's
-    /// indexes on its joins' fields, once the memory grows past `n` entries (default 8; 0
-    /// hashes every memory from its first entry). Until then a memory is a single list: a
-    /// few entries are cheaper to pass over than a hash probe and a bucket per key (an
-    /// operator's identifier, a counter's value: keys that each live for one decision).
-    /// Tests set it to check both forms. Set it before the network holds anything: it
-    /// applies to memories as they grow (a list already past a lowered threshold is hashed
-    /// at its next entry, and `check_invariants` reports it until then).
+    /// Hash a join or negative node's memory on its join key once it grows past `n`
+    /// entries, and an alpha memory's indexes on its joins' fields once it has grown past
+    /// `n` and its lookups have passed over a few times as many entries as hashing would
+    /// file (see `AlphaNet::note_lookup`); default 8; 0 hashes every memory from its first
+    /// entry. Until then a memory is a single list: a few entries are cheaper to pass over
+    /// than a hash probe and a bucket per key (an operator's identifier, a counter's
+    /// value: keys that each live for one decision), and an alpha memory that many WMEs go
+    /// through and few lookups read is cheaper as a list however long. Tests set it to
+    /// check both forms. Set it before the network holds anything: it applies to memories
+    /// as they grow (a beta list already past a lowered threshold is hashed at its next
+    /// entry, and `check_invariants` reports it until then).
     pub fn set_hash_threshold(&mut self, n: u32) {
         self.hash_at = n;
         self.alpha.hash_at = n;
