@@ -358,6 +358,13 @@ impl Rete {
         if !self.known.get(i).copied().unwrap_or(false) {
             return;
         }
+        // In no memory (an acceptable-preference WME no rule tests): no token holds it and
+        // no node hears of it, so the call changes nothing but the WME's marks.
+        if self.alpha.wme_entries.get(i).is_none_or(|&e| e == NONE) && self.toks.by_wme[i] == NONE {
+            self.known[i] = false;
+            self.doomed[i] = false;
+            return;
+        }
         self.begin();
         let wme = *cx.wm.wme(w);
         let mut amems = std::mem::take(&mut self.scratch_amems);
