@@ -1,13 +1,18 @@
-# Sourced by scripts/instructions and scripts/instructions-vs-soar (not run on its own):
-# the kernel workloads' small input files and the callgrind instruction count.
+# Sourced by scripts/instructions, scripts/instructions-vs-soar and scripts/race-peers (not
+# run on its own): the kernel workloads' small input files and the callgrind instruction count.
 
-# Write the workloads' files into directory $1: the counting agent for 100,000 decisions
-# (without its per-step `write`), and the pre-command files that set up Arithmetic, CountTest
-# and Miss Manners as ../shared/bench/README.md says.
+# Write the counting agent to file $1, without its per-step `write`, counting to $2.
+counting_agent() {
+  sed "s/(write |count: | (+ <c> 1) (crlf))//; s/\^limit 10)/^limit $2)/" \
+    examples/agents/count.soar > "$1"
+}
+
+# Write the workloads' files into directory $1: the counting agent for 100,000 decisions,
+# and the pre-command files that set up Arithmetic, CountTest and Miss Manners as
+# ../shared/bench/README.md says.
 prepare_workloads() {
   local dir=$1
-  sed 's/(write |count: | (+ <c> 1) (crlf))//; s/\^limit 10)/^limit 100000)/' \
-    examples/agents/count.soar > "$dir/count100k.soar"
+  counting_agent "$dir/count100k.soar" 100000
   printf 'srand 3\n' > "$dir/srand3.soar"
   printf 'chunk never\n' > "$dir/chunknever.soar"
   printf 'srand 3\ndecide indifferent-selection --epsilon-greedy\ndecide indifferent-selection --epsilon 0\n' \

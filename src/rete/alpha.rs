@@ -248,8 +248,8 @@ pub(crate) struct AlphaNet {
     /// up on none when no rule tests acceptable `^operator` preferences), not on every
     /// mask in use. A probe skipped this way is one that would have found nothing.
     attr_masks: Vec<[u8; 2]>,
-    /// How many memories each (string index, acceptable, mask) has, for `attr_masks`.
-    attr_users: FxMap<(u32, bool, u8), u32>,
+    /// How many memories each (string index, acceptable flag, mask) has, for `attr_masks`.
+    attr_users: Vec<[[u32; 8]; 2]>,
     by_spec: FxMap<AmemSpec, u32>,
     /// A memory's hashed indexes are filled once it holds more WMEs than this and its
     /// lookups have passed over enough of them (at once, for 0).
@@ -543,37 +543,30 @@ impl AlphaNet {
 
     /// Count memory spec `spec` in (`add`) or out of the masks `add_wme` probes.
     fn count_mask(&mut self, spec: &AmemSpec, add: bool) {
-        let m = spec.mask();
-        let attr = spec.consts[1].and_then(Symbol::as_str_index);
-        let step = |n: &mut u32| {
-            if add { *n += 1 } else { *n -= 1 }
-        };
-        match attr {
+        let m = spec.mask() as usize;
+        let (users, bits) = match spec.consts[1].and_then(Symbol::as_str_index) {
             Some(i) => {
-                let n = self.attr_users.entry((i, spec.acceptable, m)).or_insert(0);
-                step(n);
-                let live = *n > 0;
-                if !live {
-                    self.attr_users.remove(&(i, spec.acceptable, m));
+                let (i, flag) = (i as usize, spec.acceptable as usize);
+                if self.attr_masks.len() <= i {
+                    self.attr_masks.resize(i + 1, [0; 2]);
+                    self.attr_users.resize(i + 1, [[0; 8]; 2]);
                 }
-                if self.attr_masks.len() <= i as usize {
-                    self.attr_masks.resize(i as usize + 1, [0; 2]);
-                }
-                let bits = &mut self.attr_masks[i as usize][spec.acceptable as usize];
-                if live {
-                    *bits |= 1 << m;
-                } else {
-                    *bits &= !(1 << m);
-                }
+                (
+                    &mut self.attr_users[i][flag][m],
+                    &mut self.attr_masks[i][flag],
+                )
             }
-            None => {
-                step(&mut self.general_users[m as usize]);
-                if self.general_users[m as usize] > 0 {
-                    self.general_masks |= 1 << m;
-                } else {
-                    self.general_masks &= !(1 << m);
-                }
-            }
+            None => (&mut self.general_users[m], &mut self.general_masks),
+        };
+        if add {
+            *users += 1;
+        } else {
+            *users -= 1;
+        }
+        if *users > 0 {
+            *bits |= 1 << m;
+        } else {
+            *bits &= !(1 << m);
         }
     }
 

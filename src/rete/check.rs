@@ -134,7 +134,9 @@ impl Rete {
                     amem.count
                 ));
             }
-            if !amem.hashed && amem.count > self.alpha.hash_at && self.alpha.hash_at == 0 {
+            // With threshold 0 every alpha memory is hashed from its first WME; with another,
+            // a list may run past it until lookups pay for hashing (`note_lookup`).
+            if self.alpha.hash_at == 0 && !amem.hashed && amem.count > 0 {
                 return Err(format!("alpha memory {a}: {n} WMEs, not hashed"));
             }
             // Each hashed index holds every WME once, in the bucket of its key, once the
