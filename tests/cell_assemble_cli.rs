@@ -257,3 +257,34 @@ fn planner_effect_csv_has_one_row_per_model() {
     assert!(lines[1].starts_with("slab-8,2,8,4,"), "{text}");
     assert!(lines[2].starts_with("stack-8,4,8,4,"), "{text}");
 }
+
+/// A levels file whose rules fail Soar's pre-load checks is bad input: exit 2, the rule
+/// file with line and column and what is wrong (it used to panic in the kernel).
+#[test]
+fn rules_failing_the_checks_exit_2_with_file_line_and_column() {
+    let dir = std::env::temp_dir().join(format!("cognicell-bad-levels-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rules = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("rules");
+    std::fs::copy(rules.join("basic.soar"), dir.join("basic.soar")).unwrap();
+    std::fs::write(
+        dir.join("bad.soar"),
+        "sp {a(<o>^name build)-->(<s>^r <o>)}\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("levels.toml"),
+        "[[level]]\nname = \"basic\"\nfiles = [\"basic.soar\", \"bad.soar\"]\nabout = \"x\"\n",
+    )
+    .unwrap();
+    let out = cli()
+        .args(["assemble", "--levels", "basic", "--rules"])
+        .arg(dir.join("levels.toml"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("bad.soar:1:6"), "{err}");
+    assert!(err.contains("tests a state"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}

@@ -170,3 +170,37 @@ fn identifier_table_stays_flat_over_a_long_run() {
     let op = a.selected_operator(1).expect("an operator is selected");
     assert_eq!(a.syms.display(op).to_string(), "O100000");
 }
+
+/// A production that fails Soar's pre-load checks (no condition tests a state, an action
+/// on an unbound identifier) is refused by `Agent::load` itself, with the checks' errors,
+/// whoever loads it: before, a caller that skipped `lang::check` (the cell's `--rules`
+/// levels) got it added, and the ownership walk panicked on the unlinked WME it made.
+#[test]
+fn a_production_failing_the_checks_is_refused_and_the_rest_runs() {
+    let mut a = Agent::new(1);
+    let diags = a.load_text(
+        "sp {bad (<o> ^name build) --> (<s> ^r <o>)}\n\
+         sp {propose (state <s> ^superstate nil -^done) --> (<s> ^operator <o> + =) (<o> ^name build)}\n\
+         sp {apply (state <s> ^operator.name build) --> (<s> ^done yes)}\n\
+         sp {stop (state <s> ^done yes) --> (halt)}\n",
+    );
+    let errors: Vec<&str> = diags
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| d.message.as_str())
+        .collect();
+    assert!(
+        errors.iter().any(|m| m.contains("tests a state")),
+        "{errors:?}"
+    );
+    assert!(
+        errors.iter().any(|m| m.contains("bound nowhere")),
+        "{errors:?}"
+    );
+    assert!(a.production("bad").is_none());
+    assert!(a.production("propose").is_some());
+    let stop = a.run(Some(10));
+    assert_eq!(stop, cognicell::kernel::StopReason::Halted);
+    assert_eq!(a.stats.decisions, 1);
+    assert!(a.audit_ownership().is_empty());
+}

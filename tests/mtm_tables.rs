@@ -364,4 +364,16 @@ proptest! {
             prop_assert!(tl <= th, "{code}");
         }
     }
+
+    /// Any text given as a code, ASCII or not (a workplace file's `mtm = "Aé"`), is read
+    /// or refused with an error: never a panic from splitting inside a character.
+    #[test]
+    fn any_code_text_is_read_or_refused(code in "[A-Za-z0-9é€ß ._-]{0,6}") {
+        let mtm1 = code.parse::<Element>();
+        let uas = uas::standard_time(&code);
+        let hrta = cognicell::hrta::mtm_uas::standard_time_s(&code);
+        if !code.is_ascii() {
+            prop_assert!(mtm1.is_err() && uas.is_err() && hrta.is_err(), "{code}");
+        }
+    }
 }

@@ -82,6 +82,11 @@ pub fn standard_time_s(code: &str) -> Result<f64, MtmCodeError> {
 /// The standard time in TMU of an MTM-UAS code (see [`standard_time_s`]).
 pub fn standard_time_tmu(code: &str) -> Result<u32, MtmCodeError> {
     let code = code.trim().to_ascii_uppercase();
+    // Every code is ASCII; a code with other characters is unknown (and must not be
+    // split inside a character).
+    if !code.is_ascii() {
+        return Err(MtmCodeError::Unknown(code));
+    }
     let (head, class) = code.split_at(code.len().min(2));
     if head == "KA" {
         return Err(MtmCodeError::Walking);

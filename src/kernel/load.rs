@@ -12,6 +12,14 @@ use crate::lang::directive::{Directive, ExciseTarget, ExplorationPolicy, Numeric
 use crate::lang::load::{Loaded, LoadedItem};
 use crate::lang::{Diagnostic, ast};
 
+/// Why a production was not added.
+enum Refused {
+    /// It fails Soar's pre-load checks (their errors).
+    Checks(Vec<Diagnostic>),
+    /// The matcher cannot compile it.
+    Compile(ProductionError),
+}
+
 /// What loading did.
 #[derive(Debug, Default, Clone, PartialEq)]
 pub struct LoadSummary {
@@ -25,19 +33,32 @@ pub struct LoadSummary {
 
 impl Agent {
     /// Add every production and apply every directive of `loaded`, in order. Problems
-    /// (a production the matcher cannot compile) come back as diagnostics; the rest loads.
+    /// come back as diagnostics and the rest loads: a production that fails Soar's
+    /// pre-load checks ([`crate::lang::check::check_production`]: a condition not linked
+    /// to a state, an unbound RHS variable, ...) is refused with the checks' errors, since
+    /// the kernel relies on what they guarantee, and so is one the matcher cannot compile.
+    /// (Callers that print the checks' warnings run [`crate::lang::check::check`] first.)
     pub fn load(&mut self, loaded: &Loaded) -> (LoadSummary, Vec<Diagnostic>) {
         let mut sum = LoadSummary::default();
         let mut diags = Vec::new();
         // Every production is compiled first, and what they all do with attributes noted,
         // so that the join order of each is planned knowing the productions after it (an
         // apply rule that replaces a counter comes after the proposal that tests it).
-        let compiled: Vec<Option<Result<Production, ProductionError>>> = loaded
+        let compiled: Vec<Option<Result<Production, Refused>>> = loaded
             .items
             .iter()
             .map(|item| match item {
-                LoadedItem::Production { production, .. } => {
-                    Some(Production::compile(production, &mut self.syms))
+                LoadedItem::Production { production, file } => {
+                    let failed: Vec<Diagnostic> =
+                        crate::lang::check::check_production(production, *file)
+                            .into_iter()
+                            .filter(Diagnostic::is_error)
+                            .collect();
+                    Some(if failed.is_empty() {
+                        Production::compile(production, &mut self.syms).map_err(Refused::Compile)
+                    } else {
+                        Err(Refused::Checks(failed))
+                    })
                 }
                 LoadedItem::Directive { .. } => None,
             })
@@ -50,10 +71,11 @@ impl Agent {
                 (LoadedItem::Production { production, file }, Some(prod)) => {
                     match prod.map(|p| self.add_compiled(p)) {
                         Ok(()) => sum.productions += 1,
-                        Err(e) => diags.push(
+                        Err(Refused::Compile(e)) => diags.push(
                             Diagnostic::error("kernel", production.span, e.to_string())
                                 .in_file(*file),
                         ),
+                        Err(Refused::Checks(failed)) => diags.extend(failed),
                     }
                 }
                 (LoadedItem::Production { .. }, None) => {}

@@ -181,6 +181,13 @@ impl FromStr for Element {
     /// `LM20`, `SS40C1`, `W5P`, `W5PO`, `W10FT`, and the fixed body motions (`FM`, `SIT`, ...).
     fn from_str(code: &str) -> Result<Element, MtmError> {
         let up = code.trim().to_ascii_uppercase();
+        // Every code is ASCII; the parsers below split codes by byte position.
+        if !up.is_ascii() {
+            return Err(unknown(
+                code,
+                "an MTM-1 code is made of ASCII letters and digits",
+            ));
+        }
         if let Some(e) = parse_fixed(&up) {
             return Ok(e);
         }
