@@ -65,6 +65,26 @@ fn bad_input_exits_2_with_a_message() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown level `wings`"));
+    // Sizes past any cell's are refused before anything is allocated for them.
+    for (args, says) in [
+        (
+            ["--feed", "18446744073709551615"],
+            "feed (parts within reach, k) is 18446744073709551615; at most 1000",
+        ),
+        (
+            ["--distractors", "4294967295"],
+            "distractors is 4294967295; at most 10000",
+        ),
+    ] {
+        let out = cli()
+            .args(["assemble", "--supply", "stochastic"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{err}");
+    }
 }
 
 #[test]

@@ -212,6 +212,44 @@ fn ldraw_syntax_and_cycles() {
         ldraw::parse(cyclic, "c.mpd", &table).unwrap_err(),
         LdrawError::Cycle { .. }
     ));
+    // A chain of sub-models with no cycle: 32 levels read, 33 are too deep (and said so,
+    // not called a cycle).
+    let chain = |n: usize| {
+        let mut t = String::new();
+        for i in 0..n {
+            t += &format!(
+                "0 FILE s{i}.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 s{}.ldr\n0 NOFILE\n",
+                i + 1
+            );
+        }
+        t + &format!("0 FILE s{n}.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 3001.dat\n0 NOFILE\n")
+    };
+    assert_eq!(
+        ldraw::parse(&chain(32), "deep.mpd", &table)
+            .unwrap()
+            .source_lines
+            .len(),
+        1
+    );
+    let e = ldraw::parse(&chain(33), "deep.mpd", &table).unwrap_err();
+    assert!(matches!(e, LdrawError::TooDeep { max: 32, .. }), "{e}");
+    assert!(e.to_string().contains("nests more than 32 levels"), "{e}");
+    // Each sub-model used twice doubles the parts: 2^20 from a 20-line file.
+    let mut doubling = String::new();
+    for i in 0..20 {
+        doubling += &format!(
+            "0 FILE d{i}.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 d{j}.ldr\n1 4 0 24 0 1 0 0 0 1 0 0 0 1 d{j}.ldr\n0 NOFILE\n",
+            j = i + 1
+        );
+    }
+    doubling += "0 FILE d20.ldr\n1 4 0 0 0 1 0 0 0 1 0 0 0 1 3001.dat\n0 NOFILE\n";
+    assert!(matches!(
+        ldraw::parse(&doubling, "d.mpd", &table).unwrap_err(),
+        LdrawError::TooManyParts {
+            max: ldraw::MAX_PARTS,
+            ..
+        }
+    ));
     let turned = "1 4 0 0 0 0.7071 0 0.7071 0 1 0 -0.7071 0 0.7071 3001.dat\n";
     assert!(matches!(
         ldraw::parse(turned, "t.ldr", &table).unwrap_err(),

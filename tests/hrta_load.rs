@@ -131,6 +131,11 @@ fn errors_name_file_line_column_and_field() {
             with("[[tools]]\nid = \"wrench\"", "[[tools]]\nid = \"shelf\""),
         ),
         ("unknown_mtm", with("mtm = \"AA2\"", "mtm = \"QQ2\"")),
+        ("mtm_not_ascii", with("mtm = \"AA2\"", "mtm = \"Aé\"")),
+        (
+            "too_many_steps",
+            format!("{BASE}\n[simulation]\ndt_s = 1e-9\n"),
+        ),
         ("mtm_without_class", with("mtm = \"AA2\"", "mtm = \"AA\"")),
         (
             "mtm_and_time",

@@ -84,3 +84,30 @@ fn print_internal_shows_join_orders_then_the_networks_activity() {
         .code(2)
         .stderr(predicate::str::contains("no production named no-such-rule"));
 }
+
+/// A production with more variables than a variable number holds (an attribute path of
+/// 65,535 steps names one per step, with `<s>` one more) is bad input, not a panic: the
+/// count used to wrap to a small number and the matcher indexed past its bindings.
+#[test]
+fn a_production_with_too_many_variables_exits_2() {
+    let path = std::env::temp_dir().join(format!("cognicell-deep-{}.soar", std::process::id()));
+    let chain = vec!["a"; 65_535].join(".");
+    std::fs::write(
+        &path,
+        format!("sp {{deep (state <s> ^superstate nil ^{chain} <x>) --> (write <x>)}}\n"),
+    )
+    .unwrap();
+    let out = cognicell()
+        .args(["run", "--decisions", "1"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    std::fs::remove_file(&path).unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        err.contains("production deep has 65536 variables in its conditions; at most 65535"),
+        "{}",
+        &err[..err.len().min(400)]
+    );
+}

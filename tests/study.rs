@@ -173,6 +173,14 @@ fn bad_study_files_exit_2_naming_the_field() {
             "types = [9]\nsizes = [4]\nsupply = [\"stochastic\"]\nk = [1]\nplanner = [\"off\"]\nseeds = [1]\n[levels]\na = [\"basic\"]\n",
             "types",
         ),
+        (
+            "models = [\"plane-4\"]\nsupply = [\"stochastic\"]\nk = [1]\nplanner = [\"off\"]\nseeds = [1]\ndistractors = 4294967295\n[levels]\na = [\"basic\"]\n",
+            "distractors: 4294967295: expected at most 10000",
+        ),
+        (
+            "models = [\"plane-4\"]\nsupply = [\"stochastic\"]\nk = [18446744073709551615]\nplanner = [\"off\"]\nseeds = [1]\n[levels]\na = [\"basic\"]\n",
+            "k: 18446744073709551615: expected 1 to 1000",
+        ),
     ];
     for (i, (text, field)) in cases.iter().enumerate() {
         let f = d.join(format!("bad{i}.toml"));
@@ -193,6 +201,18 @@ fn bad_study_files_exit_2_naming_the_field() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
+    // A hundred thousand threads would take minutes to start for eight runs.
+    let out = cli()
+        .args(["study", "run", SMALL, "--jobs", "100000", "--out"])
+        .arg(d.join("jobs"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--jobs 100000: expected at most 1024"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -98,6 +98,11 @@ pub enum AssembleError {
     /// The planner's criteria could not be read, or the planner could not be prepared.
     #[error("planner: {0}")]
     Planner(String),
+    /// The cell's set-up is out of range ([`CellConfig::validate`]).
+    ///
+    /// [`CellConfig::validate`]: super::env::CellConfig::validate
+    #[error("{0}")]
+    Config(String),
 }
 
 /// The levels to load (the planner's level added when the planner is asked for) and the
@@ -195,6 +200,7 @@ pub fn assemble_with(
     opts: &AssembleOptions,
     trace_json: Option<std::fs::File>,
 ) -> Result<(AssemblyReport, String), AssembleError> {
+    opts.cell.validate().map_err(AssembleError::Config)?;
     let mut agent = Agent::new(opts.seed);
     agent.settings.exploration.policy = Policy::Softmax;
     agent.tracer.watch = opts.watch;

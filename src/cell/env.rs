@@ -37,6 +37,33 @@ pub struct CellConfig {
     pub times: MotionTimes,
 }
 
+/// The most parts within reach at a time (`feed`, k): each is a slot on the input link.
+pub const MAX_FEED: usize = 1_000;
+
+/// The most distractor parts mixed into stochastic supply.
+pub const MAX_DISTRACTORS: usize = 10_000;
+
+/// The most places in the buffer store.
+pub const MAX_BUFFER: usize = 1_000;
+
+impl CellConfig {
+    /// Check the sizes a user gives (the command line, a study file): the one out of
+    /// range, its value and what is allowed. A cell set up past these would only spend
+    /// memory (slots, conveyor places) no assembly uses.
+    pub fn validate(&self) -> Result<(), String> {
+        let check = |what: &str, v: usize, max: usize| {
+            if v > max {
+                Err(format!("{what} is {v}; at most {max}"))
+            } else {
+                Ok(())
+            }
+        };
+        check("feed (parts within reach, k)", self.feed, MAX_FEED)?;
+        check("distractors", self.distractors, MAX_DISTRACTORS)?;
+        check("buffer capacity", self.buffer_capacity, MAX_BUFFER)
+    }
+}
+
 impl Default for CellConfig {
     fn default() -> Self {
         CellConfig {

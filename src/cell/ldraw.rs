@@ -33,8 +33,13 @@ use thiserror::Error;
 /// Millimetres per LDraw unit.
 pub const MM_PER_LDU: f64 = 0.4;
 
-/// Nesting depth at which sub-model references are taken to be cyclic.
+/// How deep sub-models may nest (real models nest a few levels; a cycle is found apart).
 const MAX_DEPTH: usize = 32;
+
+/// How many parts and sub-model uses a model may have: sub-models used several times
+/// multiply what they hold, so a short file can describe billions; no assembly cell
+/// handles more than this.
+pub const MAX_PARTS: usize = 100_000;
 
 /// The box of one LDraw part: footprint in studs and body height in LDU.
 #[derive(Clone, Debug, PartialEq)]
@@ -206,7 +211,7 @@ pub enum LdrawError {
         /// The part file name.
         part: String,
     },
-    /// Sub-models refer to each other in a cycle (or nest deeper than 32).
+    /// Sub-models refer to each other in a cycle.
     #[error("{file}:{line}: sub-model `{name}` refers to itself (directly or through others)")]
     Cycle {
         /// The file.
@@ -215,6 +220,30 @@ pub enum LdrawError {
         line: usize,
         /// The sub-model.
         name: String,
+    },
+    /// Sub-models nest deeper than [`MAX_DEPTH`] (without a cycle).
+    #[error("{file}:{line}: sub-model `{name}` nests more than {max} levels deep")]
+    TooDeep {
+        /// The file.
+        file: String,
+        /// 1-based line.
+        line: usize,
+        /// The sub-model referenced.
+        name: String,
+        /// The deepest nesting allowed.
+        max: usize,
+    },
+    /// The model places more than [`MAX_PARTS`] parts, or uses sub-models more often.
+    #[error(
+        "{file}:{line}: the model places more than {max} parts or sub-models (sub-models used several times multiply what they hold)"
+    )]
+    TooManyParts {
+        /// The file.
+        file: String,
+        /// 1-based line of the part that went over.
+        line: usize,
+        /// The most parts allowed.
+        max: usize,
     },
     /// No part of the model could be used.
     #[error("{file}: the model contains no known parts")]
@@ -343,6 +372,10 @@ struct Walker<'a> {
     options: LdrawOptions,
     boxes: Vec<PartBox>,
     skipped: Vec<SkippedPart>,
+    /// The sub-models being walked, outermost first (a reference to one is a cycle).
+    open: Vec<usize>,
+    /// Sub-model references followed so far.
+    followed: usize,
 }
 
 fn axis_aligned(m: &Matrix3<f64>) -> bool {
@@ -367,14 +400,28 @@ impl Walker<'_> {
             let world_offset = offset + matrix * r.offset;
             let world_matrix = matrix * r.matrix;
             if let Some(&child) = self.names.get(&r.name.to_ascii_lowercase()) {
+                let (file, line, name) = (self.file.to_string(), number, r.name.to_string());
+                if child == sub || self.open.contains(&child) {
+                    return Err(LdrawError::Cycle { file, line, name });
+                }
                 if depth >= MAX_DEPTH {
-                    return Err(LdrawError::Cycle {
-                        file: self.file.to_string(),
-                        line: number,
-                        name: r.name.to_string(),
+                    let max = MAX_DEPTH;
+                    return Err(LdrawError::TooDeep {
+                        file,
+                        line,
+                        name,
+                        max,
                     });
                 }
-                self.walk(child, world_offset, world_matrix, depth + 1)?;
+                self.followed += 1;
+                if self.followed > MAX_PARTS {
+                    let max = MAX_PARTS;
+                    return Err(LdrawError::TooManyParts { file, line, max });
+                }
+                self.open.push(sub);
+                let walked = self.walk(child, world_offset, world_matrix, depth + 1);
+                self.open.pop();
+                walked?;
                 continue;
             }
             let Some(shape) = self.parts.get(r.name) else {
@@ -401,6 +448,13 @@ impl Walker<'_> {
                 let p = world_offset + world_matrix * local;
                 lo = lo.inf(&p);
                 hi = hi.sup(&p);
+            }
+            if self.boxes.len() >= MAX_PARTS {
+                return Err(LdrawError::TooManyParts {
+                    file: self.file.to_string(),
+                    line: number,
+                    max: MAX_PARTS,
+                });
             }
             self.boxes.push(PartBox {
                 kind: shape.kind.clone(),
@@ -463,6 +517,8 @@ pub fn parse_with(
         options,
         boxes: Vec::new(),
         skipped: Vec::new(),
+        open: Vec::new(),
+        followed: 0,
     };
     if !walker.files.is_empty() {
         walker.walk(0, Vector3::zeros(), Matrix3::identity(), 0)?;

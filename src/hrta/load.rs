@@ -12,6 +12,10 @@ use super::workplace::*;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+/// The most simulation steps (`max_time_s / dt_s`) a workplace may ask for: the default
+/// (5 cycles at 0.05 s) is a few thousand; ten million take seconds.
+pub const MAX_STEPS: f64 = 1e7;
+
 /// Top-level keys that belong to the layout (and may come from a separate layout file).
 const LAYOUT_KEYS: [&str; 9] = [
     "area",
@@ -302,13 +306,30 @@ impl<'a> Builder<'a> {
                 format!("dt_s = {dt} is too coarse (at most 1 s)"),
             ));
         }
+        let max_time = self.positive(
+            s.max_time_s.unwrap_or(5.0 * cycle),
+            at.key("max_time_s"),
+            "max_time_s",
+        )?;
+        // A simulation is one step per dt up to max_time: bound the steps, so that a tiny
+        // dt (1e-9 s) or a huge horizon is an error and not a run of hours.
+        let steps = max_time / dt;
+        if steps > MAX_STEPS {
+            let field = if s.dt_s.is_some() {
+                "dt_s"
+            } else {
+                "max_time_s"
+            };
+            return Err(self.ctx.err(
+                &at.key(field),
+                format!(
+                    "max_time_s / dt_s = {max_time} s / {dt} s is {steps:.0} steps; at most {MAX_STEPS:.0} (raise dt_s or lower max_time_s)"
+                ),
+            ));
+        }
         Ok(Settings {
             dt_s: dt,
-            max_time_s: self.positive(
-                s.max_time_s.unwrap_or(5.0 * cycle),
-                at.key("max_time_s"),
-                "max_time_s",
-            )?,
+            max_time_s: max_time,
             arrive_m: self.positive(s.arrive_m.unwrap_or(0.05), at.key("arrive_m"), "arrive_m")?,
             clearance_m: self.non_negative(
                 s.clearance_m.unwrap_or(0.05),

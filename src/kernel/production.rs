@@ -225,6 +225,15 @@ pub enum ProductionError {
         /// Production name.
         name: String,
     },
+    /// The right-hand side brings the production's variables past what a variable
+    /// number holds.
+    #[error("production {name} has {count} variables; at most {max}", max = Var::MAX)]
+    TooManyVariables {
+        /// Production name.
+        name: String,
+        /// Its variables, conditions' and actions' (paths count one per step).
+        count: usize,
+    },
 }
 
 struct RhsLowering<'a> {
@@ -368,6 +377,13 @@ impl Production {
             }
         }
         let extra = low.extra;
+        let count = lhs.rule.var_names.len() + extra.len();
+        if count > Var::MAX as usize {
+            return Err(ProductionError::TooManyVariables {
+                name: p.name.clone(),
+                count,
+            });
+        }
         let mut letters: Vec<char> = lhs
             .rule
             .var_names

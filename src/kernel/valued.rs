@@ -285,7 +285,7 @@ mod tests {
         // joined right after the seating, ahead of the guests found by name.
         let order = planned(
             "sp {propose (state <s> ^seating <st>) (<st> ^name2 <n>) (<g> ^name <n>)
-                          (<st> ^id <i>)
+                          (<st> ^id <i>) (<s> ^guest <g>)
                  --> (<s> ^operator <o> +) (<o> ^name seat ^seat <i>)}
              sp {apply (state <s> ^operator <o>) (<o> ^name seat)
                  --> (<s> ^seating <st>) (<st> ^id 1 ^name2 ann)}",
@@ -302,7 +302,7 @@ mod tests {
         // (the phase test) is redone.
         let order = planned(
             "sp {propose (state <s> ^context <c> ^seating <st>) (<c> ^state assign)
-                          (<st> ^name2 <n>) (<g> ^name <n>)
+                          (<st> ^name2 <n>) (<g> ^name <n>) (<s> ^guest <g>)
                  --> (<s> ^operator <o> +) (<o> ^name seat ^guest <g>)}
              sp {apply (state <s> ^operator.name seat ^context <c>)
                  --> (<c> ^state assign - ^state check)}
@@ -326,6 +326,7 @@ mod tests {
         let order = planned(
             "sp {make (state <s> ^superstate nil) --> (<s> ^box <b>) (<b> ^item 1 ^size 2)}
              sp {test (state <s> ^box <b>) (<b> ^item <i>) (<b> ^size <z>) (<x> ^size <z>)
+                      (<s> ^other <x>)
                  --> (write <i>)}",
             "test",
         );

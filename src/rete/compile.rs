@@ -29,6 +29,17 @@ pub enum CompileError {
         /// Where the production stands.
         span: ast::Span,
     },
+    /// More variables than a variable number holds (an attribute path of 65,536 steps
+    /// names a variable per step).
+    #[error("production {name} has {count} variables in its conditions; at most {max}", max = Var::MAX)]
+    TooManyVariables {
+        /// The production's name.
+        name: String,
+        /// Its variables (paths count one per step).
+        count: usize,
+        /// Where the production stands.
+        span: ast::Span,
+    },
 }
 
 /// A compiled left-hand side with the map from variable names to numbers, which the
@@ -221,6 +232,13 @@ pub fn compile_lhs(p: &ast::Production, syms: &mut Symbols) -> Result<CompiledLh
     };
     let mut conds = Vec::new();
     l.conditions(&p.conditions, &mut conds);
+    if l.names.len() > Var::MAX as usize {
+        return Err(CompileError::TooManyVariables {
+            name: p.name.clone(),
+            count: l.names.len(),
+            span: p.span,
+        });
+    }
     let rule = Rule {
         name: p.name.clone(),
         conds,

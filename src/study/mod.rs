@@ -299,8 +299,21 @@ impl Study {
                 )),
             })
             .collect::<Result<Vec<_>, _>>()?;
-        if let Some(&k) = file.k.iter().find(|&&k| k == 0) {
-            return Err(input(path, format!("k: {k}: expected at least 1")));
+        use crate::cell::env::{MAX_DISTRACTORS, MAX_FEED};
+        if let Some(&k) = file.k.iter().find(|&&k| k == 0 || k > MAX_FEED) {
+            return Err(input(
+                path,
+                format!("k: {k}: expected 1 to {MAX_FEED} parts within reach"),
+            ));
+        }
+        if file.distractors > MAX_DISTRACTORS {
+            return Err(input(
+                path,
+                format!(
+                    "distractors: {}: expected at most {MAX_DISTRACTORS}",
+                    file.distractors
+                ),
+            ));
         }
         if let Some(&k) = file.planner_k.iter().find(|&&k| k == 0) {
             return Err(input(path, format!("planner_k: {k}: expected at least 1")));
@@ -587,12 +600,16 @@ impl Study {
     }
 }
 
+/// The most worker threads a run may ask for.
+pub const MAX_JOBS: usize = 1_024;
+
 /// How to run a study.
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
     /// Output folder.
     pub out: PathBuf,
-    /// Worker threads (0: rayon's default).
+    /// Worker threads (0: rayon's default; at most [`MAX_JOBS`], and never more than
+    /// there are runs to do).
     pub jobs: usize,
     /// Shard `(i, n)`, 1-based.
     pub shard: Option<(usize, usize)>,
@@ -677,6 +694,12 @@ pub fn run(study: &Study, opts: &RunOptions) -> Result<RunSummary, StudyError> {
             "--shard {i}/{n}: expected I/N with 1 ≤ I ≤ N"
         )));
     }
+    if opts.jobs > MAX_JOBS {
+        return Err(StudyError::Input(format!(
+            "--jobs {}: expected at most {MAX_JOBS} worker threads",
+            opts.jobs
+        )));
+    }
     std::fs::create_dir_all(&opts.out)
         .map_err(|e| StudyError::Runtime(format!("{}: {e}", opts.out.display())))?;
     let csv_path = opts.out.join(csv_name(opts.shard));
@@ -750,7 +773,7 @@ pub fn run(study: &Study, opts: &RunOptions) -> Result<RunSummary, StudyError> {
     };
     if opts.jobs > 0 {
         rayon::ThreadPoolBuilder::new()
-            .num_threads(opts.jobs)
+            .num_threads(opts.jobs.min(todo.len().max(1)))
             .build()
             .map_err(|e| StudyError::Runtime(e.to_string()))?
             .install(work);
