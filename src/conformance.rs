@@ -94,7 +94,7 @@ pub enum ConformanceError {
 
 /// Read an expectations file.
 pub fn read_expectations(path: &Path) -> Result<Expectations, ConformanceError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ConformanceError::Read {
+    let text = crate::input::read_to_string(path).map_err(|source| ConformanceError::Read {
         path: path.into(),
         source,
     })?;
@@ -180,7 +180,7 @@ pub fn run_entry(dir: &Path, e: &Entry, run_known: bool) -> Row {
     {
         row.verdict = Verdict::Miss(format!("{} decisions, expected {d}", row.decisions));
     } else if let Some(t) = &e.trace {
-        match std::fs::read_to_string(dir.join(t)) {
+        match crate::input::read_to_string(dir.join(t)) {
             Ok(want) => {
                 let got: Vec<&str> = trace.lines().filter(|l| is_decision_line(l)).collect();
                 let want: Vec<&str> = want.lines().collect();

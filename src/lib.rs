@@ -18,6 +18,7 @@ pub mod cli;
 pub mod conformance;
 pub mod env;
 pub mod hrta;
+pub mod input;
 pub mod kernel;
 pub mod lang;
 pub mod mtm;

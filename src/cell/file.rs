@@ -275,7 +275,7 @@ fn build(
 /// `.mpd`); LDraw files use the built-in part table.
 pub fn load_product(path: &Path) -> Result<Product, FileError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| FileError::Io {
+    let text = crate::input::read_to_string(path).map_err(|source| FileError::Io {
         file: file.clone(),
         source,
     })?;

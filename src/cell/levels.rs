@@ -113,7 +113,7 @@ impl Levels {
 
     /// Levels from a `levels.toml` on disk; its files are read relative to its folder.
     pub fn from_file(path: &Path) -> Result<Levels, LevelError> {
-        let text = std::fs::read_to_string(path).map_err(|e| LevelError::Read {
+        let text = crate::input::read_to_string(path).map_err(|e| LevelError::Read {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
@@ -177,7 +177,7 @@ impl Levels {
         match &self.dir {
             Some(d) => {
                 let p = d.join(f);
-                std::fs::read_to_string(&p)
+                crate::input::read_to_string(&p)
                     .map(|t| (p.display().to_string(), t))
                     .map_err(|e| LevelError::Read {
                         path: p.display().to_string(),

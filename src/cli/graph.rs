@@ -101,7 +101,8 @@ fn load_lenient(path: &std::path::Path) -> Result<Product, ExitCode> {
         return load_product(path).map_err(input_error);
     }
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| input_error(format!("{file}: {e}")))?;
+    let text =
+        crate::input::read_to_string(path).map_err(|e| input_error(format!("{file}: {e}")))?;
     let options = LdrawOptions { skip_unknown: true };
     let model =
         ldraw::parse_with(&text, &file, &PartTable::builtin(), options).map_err(input_error)?;

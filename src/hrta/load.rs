@@ -38,7 +38,7 @@ pub fn load(path: &Path) -> Result<Workplace, HrtaError> {
 /// Check a workplace given as text; `path` names it in messages and anchors a relative
 /// `layout = "..."` reference, which is read from disk.
 pub fn parse(text: &str, path: &Path) -> Result<Workplace, HrtaError> {
-    parse_with(text, path, &|p: &Path| std::fs::read_to_string(p))
+    parse_with(text, path, &|p: &Path| crate::input::read_to_string(p))
 }
 
 /// Like [`parse`], reading a referenced layout file with `read_layout` (so that embedded
@@ -88,7 +88,7 @@ pub fn parse_with(
 }
 
 fn read(path: &Path) -> Result<String, HrtaError> {
-    std::fs::read_to_string(path).map_err(|source| HrtaError::Io {
+    crate::input::read_to_string(path).map_err(|source| HrtaError::Io {
         path: path.to_path_buf(),
         source,
     })

@@ -209,7 +209,7 @@ impl Loader {
             }
             return;
         }
-        let bytes = match std::fs::read(path) {
+        let bytes = match crate::input::read(path) {
             Ok(b) => b,
             Err(e) => {
                 let d = Diagnostic::error(

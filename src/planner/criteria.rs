@@ -311,7 +311,7 @@ impl Criteria {
     /// Read a criteria file.
     pub fn load(path: &std::path::Path) -> Result<Criteria, CriteriaError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| CriteriaError::Io {
+        let text = crate::input::read_to_string(path).map_err(|e| CriteriaError::Io {
             file: file.clone(),
             message: e.to_string(),
         })?;

@@ -204,7 +204,7 @@ fn input(file: &Path, msg: impl std::fmt::Display) -> StudyError {
 impl Study {
     /// Read and check a study file.
     pub fn load(path: &Path) -> Result<Study, StudyError> {
-        let text = std::fs::read_to_string(path)
+        let text = crate::input::read_to_string(path)
             .map_err(|e| StudyError::Input(format!("{}: {e}", path.display())))?;
         let file: StudyFile = toml::from_str(&text).map_err(|e| input(path, e))?;
         Study::new(file, path)
