@@ -298,3 +298,28 @@ fn cli_shards_and_merge_equal_the_unsharded_cli_run() {
     assert_eq!(x.len(), 8);
     assert_eq!(untimed(&h, &x), untimed(&h, &y));
 }
+
+/// A model whose state graph is far too large to count (a 64-part plate under the
+/// adjacency rule) fails its cell within seconds, naming the limit, instead of holding
+/// the study for hours (its states once also fell into one hash chain).
+#[test]
+fn a_graph_too_large_to_count_fails_its_cell_naming_the_limit() {
+    let d = tmp("huge-graph");
+    let f = d.join("huge.toml");
+    std::fs::write(
+        &f,
+        "types = [1]\nsizes = [64]\nsupply = [\"deterministic\"]\nk = [1]\nplanner = [\"off\"]\nseeds = [1]\n[levels]\nscenario-1 = [\"basic\", \"adjacency\"]\n",
+    )
+    .unwrap();
+    let out = cli()
+        .args(["study", "run"])
+        .arg(&f)
+        .arg("--out")
+        .arg(d.join("out"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("plane-64"), "{err}");
+    assert!(err.contains("more than 20000000 states"), "{err}");
+}

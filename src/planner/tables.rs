@@ -27,7 +27,11 @@ pub(crate) struct FastHasher(u64);
 
 impl Hasher for FastHasher {
     fn finish(&self) -> u64 {
-        self.0
+        // The low bits of a product depend only on the low bits of the key, and hash
+        // tables index by the low bits: without the rotation, states that differ only in
+        // their high components (a 64-part plate's upper half) all fell into one probe
+        // chain, and counting its graph ran for hours.
+        self.0.rotate_left(26)
     }
     fn write(&mut self, bytes: &[u8]) {
         for &b in bytes {
@@ -345,5 +349,25 @@ pub(crate) fn support_closed_layers<S: StateSet>(
             return None;
         }
         layers.push(next);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Hash tables index by a hash's low bits, so keys that differ only in their high
+    /// bits (states of a plate's upper half) must still spread over the low bits: before
+    /// `finish` rotated the product, these thousand keys shared one bucket.
+    #[test]
+    fn keys_differing_only_in_high_bits_spread_over_the_low_bits() {
+        let low: std::collections::HashSet<u64> = (0..1000u64)
+            .map(|i| {
+                let mut h = FastHasher::default();
+                h.write_u64(i << 40);
+                h.finish() & 0xffff
+            })
+            .collect();
+        assert!(low.len() > 900, "{} distinct low parts", low.len());
     }
 }

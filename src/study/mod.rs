@@ -454,6 +454,10 @@ impl Study {
     }
 }
 
+/// The most states a study's graph measures count per model (the paper's largest
+/// models have 2^24); a larger graph is an error of its cells.
+pub const STUDY_MAX_STATES: u64 = 20_000_000;
+
 /// The state graph of a model under a level set's criteria, counted once.
 #[derive(Clone, Debug)]
 struct GraphInfo {
@@ -492,12 +496,14 @@ impl Study {
                     .unwrap_or(CriteriaSource::Builtin("basic".into()))
             };
             let criteria = source.load().map_err(|e| e.to_string())?;
-            let s = enumerate(
-                &self.models[c.model].product,
-                &criteria,
-                &EnumerateOptions::default(),
-            )
-            .map_err(|e| e.to_string())?;
+            // A study counts many graphs: one too large to count in seconds fails its
+            // cell (naming the limit) instead of holding the study for minutes.
+            let options = EnumerateOptions {
+                max_states: STUDY_MAX_STATES,
+                ..EnumerateOptions::default()
+            };
+            let s = enumerate(&self.models[c.model].product, &criteria, &options)
+                .map_err(|e| e.to_string())?;
             Ok(GraphInfo {
                 nodes: s.states,
                 edges: s.edges,
