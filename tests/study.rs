@@ -156,6 +156,19 @@ fn cli() -> Command {
     Command::cargo_bin("cognicell").unwrap()
 }
 
+/// `cognicell study run` on a study file written with `text` as `name` in folder `d`.
+fn run_study_text(d: &Path, name: &str, text: &str) -> std::process::Output {
+    let f = d.join(name);
+    std::fs::write(&f, text).unwrap();
+    cli()
+        .args(["study", "run"])
+        .arg(&f)
+        .arg("--out")
+        .arg(d.join("out"))
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn bad_study_files_exit_2_naming_the_field() {
     let d = tmp("bad");
@@ -183,15 +196,7 @@ fn bad_study_files_exit_2_naming_the_field() {
         ),
     ];
     for (i, (text, field)) in cases.iter().enumerate() {
-        let f = d.join(format!("bad{i}.toml"));
-        std::fs::write(&f, text).unwrap();
-        let out = cli()
-            .args(["study", "run"])
-            .arg(&f)
-            .arg("--out")
-            .arg(d.join("out"))
-            .output()
-            .unwrap();
+        let out = run_study_text(&d, &format!("bad{i}.toml"), text);
         assert_eq!(out.status.code(), Some(2), "{text}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(field), "{field} not in {err}");
@@ -304,20 +309,11 @@ fn cli_shards_and_merge_equal_the_unsharded_cli_run() {
 /// the study for hours (its states once also fell into one hash chain).
 #[test]
 fn a_graph_too_large_to_count_fails_its_cell_naming_the_limit() {
-    let d = tmp("huge-graph");
-    let f = d.join("huge.toml");
-    std::fs::write(
-        &f,
+    let out = run_study_text(
+        &tmp("huge-graph"),
+        "huge.toml",
         "types = [1]\nsizes = [64]\nsupply = [\"deterministic\"]\nk = [1]\nplanner = [\"off\"]\nseeds = [1]\n[levels]\nscenario-1 = [\"basic\", \"adjacency\"]\n",
-    )
-    .unwrap();
-    let out = cli()
-        .args(["study", "run"])
-        .arg(&f)
-        .arg("--out")
-        .arg(d.join("out"))
-        .output()
-        .unwrap();
+    );
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("plane-64"), "{err}");
