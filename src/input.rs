@@ -13,17 +13,18 @@ pub const MAX_INPUT_BYTES: u64 = 256 * 1024 * 1024;
 /// The bytes of the file at `path`, or an error if it cannot be read or holds more than
 /// [`MAX_INPUT_BYTES`].
 pub fn read(path: impl AsRef<Path>) -> std::io::Result<Vec<u8>> {
+    read_at_most(path.as_ref(), MAX_INPUT_BYTES)
+}
+
+fn read_at_most(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
     let mut bytes = Vec::new();
-    std::fs::File::open(path.as_ref())?
-        .take(MAX_INPUT_BYTES + 1)
+    std::fs::File::open(path)?
+        .take(limit + 1)
         .read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
+    if bytes.len() as u64 > limit {
         return Err(std::io::Error::new(
             std::io::ErrorKind::InvalidData,
-            format!(
-                "larger than {} MiB, more than any input file holds",
-                MAX_INPUT_BYTES / (1024 * 1024)
-            ),
+            format!("larger than {limit} bytes, more than any input file holds"),
         ));
     }
     Ok(bytes)
@@ -45,10 +46,11 @@ mod tests {
 
     #[test]
     fn an_endless_device_is_an_error_and_a_small_file_is_read() {
+        // (A small bound, so the test reads a kilobyte, not the real bound's 256 MiB.)
         let dev = Path::new("/dev/zero");
         if dev.exists() {
-            let e = read(dev).unwrap_err();
-            assert!(e.to_string().contains("larger than 256 MiB"), "{e}");
+            let e = read_at_most(dev, 1024).unwrap_err();
+            assert!(e.to_string().contains("larger than 1024 bytes"), "{e}");
         }
         let p = std::env::temp_dir().join(format!("cognicell-input-{}.txt", std::process::id()));
         std::fs::write(&p, "sp {x}").unwrap();

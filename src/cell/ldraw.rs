@@ -36,8 +36,8 @@ pub const MM_PER_LDU: f64 = 0.4;
 /// How deep sub-models may nest (real models nest a few levels; a cycle is found apart).
 const MAX_DEPTH: usize = 32;
 
-/// How many parts and sub-model uses a model may have: sub-models used several times
-/// multiply what they hold, so a short file can describe billions; no assembly cell
+/// How many part and sub-model references a model may expand to: sub-models used several
+/// times multiply what they hold, so a short file can describe billions; no assembly cell
 /// handles more than this.
 pub const MAX_PARTS: usize = 100_000;
 
@@ -233,14 +233,14 @@ pub enum LdrawError {
         /// The deepest nesting allowed.
         max: usize,
     },
-    /// The model places more than [`MAX_PARTS`] parts, or uses sub-models more often.
+    /// The model expands to more than [`MAX_PARTS`] part and sub-model references.
     #[error(
         "{file}:{line}: the model places more than {max} parts or sub-models (sub-models used several times multiply what they hold)"
     )]
     TooManyParts {
         /// The file.
         file: String,
-        /// 1-based line of the part that went over.
+        /// 1-based line of the reference that went over.
         line: usize,
         /// The most parts allowed.
         max: usize,
@@ -374,8 +374,8 @@ struct Walker<'a> {
     skipped: Vec<SkippedPart>,
     /// The sub-models being walked, outermost first (a reference to one is a cycle).
     open: Vec<usize>,
-    /// Sub-model references followed so far.
-    followed: usize,
+    /// References (parts and sub-models) expanded so far.
+    expanded: usize,
 }
 
 fn axis_aligned(m: &Matrix3<f64>) -> bool {
@@ -397,6 +397,14 @@ impl Walker<'_> {
                 continue;
             }
             let r = parse_reference(&line[1..], self.file, number)?;
+            self.expanded += 1;
+            if self.expanded > MAX_PARTS {
+                return Err(LdrawError::TooManyParts {
+                    file: self.file.to_string(),
+                    line: number,
+                    max: MAX_PARTS,
+                });
+            }
             let world_offset = offset + matrix * r.offset;
             let world_matrix = matrix * r.matrix;
             if let Some(&child) = self.names.get(&r.name.to_ascii_lowercase()) {
@@ -412,11 +420,6 @@ impl Walker<'_> {
                         name,
                         max,
                     });
-                }
-                self.followed += 1;
-                if self.followed > MAX_PARTS {
-                    let max = MAX_PARTS;
-                    return Err(LdrawError::TooManyParts { file, line, max });
                 }
                 self.open.push(sub);
                 let walked = self.walk(child, world_offset, world_matrix, depth + 1);
@@ -448,13 +451,6 @@ impl Walker<'_> {
                 let p = world_offset + world_matrix * local;
                 lo = lo.inf(&p);
                 hi = hi.sup(&p);
-            }
-            if self.boxes.len() >= MAX_PARTS {
-                return Err(LdrawError::TooManyParts {
-                    file: self.file.to_string(),
-                    line: number,
-                    max: MAX_PARTS,
-                });
             }
             self.boxes.push(PartBox {
                 kind: shape.kind.clone(),
@@ -518,7 +514,7 @@ pub fn parse_with(
         boxes: Vec::new(),
         skipped: Vec::new(),
         open: Vec::new(),
-        followed: 0,
+        expanded: 0,
     };
     if !walker.files.is_empty() {
         walker.walk(0, Vector3::zeros(), Matrix3::identity(), 0)?;

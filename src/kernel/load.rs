@@ -7,18 +7,10 @@
 
 use super::agent::{Agent, Phase};
 use super::exploration::{NumericMode, Policy};
-use super::production::{Production, ProductionError};
+use super::production::Production;
 use crate::lang::directive::{Directive, ExciseTarget, ExplorationPolicy, NumericIndifferentMode};
 use crate::lang::load::{Loaded, LoadedItem};
 use crate::lang::{Diagnostic, ast};
-
-/// Why a production was not added.
-enum Refused {
-    /// It fails Soar's pre-load checks (their errors).
-    Checks(Vec<Diagnostic>),
-    /// The matcher cannot compile it.
-    Compile(ProductionError),
-}
 
 /// What loading did.
 #[derive(Debug, Default, Clone, PartialEq)]
@@ -44,7 +36,8 @@ impl Agent {
         // Every production is compiled first, and what they all do with attributes noted,
         // so that the join order of each is planned knowing the productions after it (an
         // apply rule that replaces a counter comes after the proposal that tests it).
-        let compiled: Vec<Option<Result<Production, Refused>>> = loaded
+        // A production refused comes with its errors.
+        let compiled: Vec<Option<Result<Production, Vec<Diagnostic>>>> = loaded
             .items
             .iter()
             .map(|item| match item {
@@ -54,11 +47,17 @@ impl Agent {
                             .into_iter()
                             .filter(Diagnostic::is_error)
                             .collect();
-                    Some(if failed.is_empty() {
-                        Production::compile(production, &mut self.syms).map_err(Refused::Compile)
-                    } else {
-                        Err(Refused::Checks(failed))
-                    })
+                    if !failed.is_empty() {
+                        return Some(Err(failed));
+                    }
+                    Some(
+                        Production::compile(production, &mut self.syms).map_err(|e| {
+                            vec![
+                                Diagnostic::error("kernel", production.span, e.to_string())
+                                    .in_file(*file),
+                            ]
+                        }),
+                    )
                 }
                 LoadedItem::Directive { .. } => None,
             })
@@ -68,16 +67,13 @@ impl Agent {
         }
         for (item, prod) in loaded.items.iter().zip(compiled) {
             match (item, prod) {
-                (LoadedItem::Production { production, file }, Some(prod)) => {
-                    match prod.map(|p| self.add_compiled(p)) {
-                        Ok(()) => sum.productions += 1,
-                        Err(Refused::Compile(e)) => diags.push(
-                            Diagnostic::error("kernel", production.span, e.to_string())
-                                .in_file(*file),
-                        ),
-                        Err(Refused::Checks(failed)) => diags.extend(failed),
+                (LoadedItem::Production { .. }, Some(prod)) => match prod {
+                    Ok(p) => {
+                        self.add_compiled(p);
+                        sum.productions += 1;
                     }
-                }
+                    Err(failed) => diags.extend(failed),
+                },
                 (LoadedItem::Production { .. }, None) => {}
                 (
                     LoadedItem::Directive {

@@ -223,14 +223,10 @@ fn bitmap(m: &StepModel<u64>) -> Counts {
     (layers.iter().sum(), edges, layers, peak)
 }
 
-/// Steps the layers method may test per state of its limit.
-const EXAMINED_PER_STATE: u64 = 4;
-
 fn layers<S: StateSet>(m: &StepModel<S>, max_states: u64) -> Result<Counts, PlanError> {
     let size = std::mem::size_of::<S>() as u64;
     let mut layer: Vec<S> = vec![S::empty()];
     let (mut states, mut edges, mut peak) = (0u64, 0u64, 0u64);
-    let mut examined = 0u64;
     let mut counts = Vec::with_capacity(m.n + 1);
     loop {
         states += layer.len() as u64;
@@ -245,21 +241,11 @@ fn layers<S: StateSet>(m: &StepModel<S>, max_states: u64) -> Result<Counts, Plan
         let mut next: FastSet<S> = FastSet::default();
         for &s in &layer {
             m.candidates(s).for_each(|c| {
-                examined += 1;
                 if !m.has_hard || m.rate(s, c).is_some() {
                     next.insert(s.with(c));
                     edges += 1;
                 }
             });
-            // Hard criteria can make a graph slow to grow and slow to test: bound the
-            // steps examined too, so that no enumeration runs for hours before failing.
-            if examined > max_states.saturating_mul(EXAMINED_PER_STATE) {
-                return Err(PlanError::TooManyStates {
-                    limit: max_states,
-                    found: states + next.len() as u64,
-                    hint: "the graph is too large to enumerate (too many steps to test)",
-                });
-            }
             // One layer alone can pass the limit many times over (C(64, 32) states):
             // stop while it is being built, not after.
             if states + next.len() as u64 > max_states {

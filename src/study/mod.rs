@@ -11,6 +11,7 @@ pub mod report;
 
 use crate::cell::assemble::{AssembleOptions, PlannerChoice, assemble, prepare_planner};
 use crate::cell::conveyor::Supply;
+use crate::cell::env::{MAX_DISTRACTORS, MAX_FEED};
 use crate::cell::file::load_product;
 use crate::cell::levels::{CriteriaSource, Levels};
 use crate::cell::{ModelSpec, ModelType, Product};
@@ -299,7 +300,6 @@ impl Study {
                 )),
             })
             .collect::<Result<Vec<_>, _>>()?;
-        use crate::cell::env::{MAX_DISTRACTORS, MAX_FEED};
         if let Some(&k) = file.k.iter().find(|&&k| k == 0 || k > MAX_FEED) {
             return Err(input(
                 path,
