@@ -7,8 +7,10 @@
 //! - **bitmap** (any hard criteria, n ≤ 32): a forward sweep over states in increasing
 //!   numeric order with a dense visited bit-vector of 2^n bits (2 MB for n = 24); adding a
 //!   component only increases the number, so every predecessor is swept first;
-//! - **layers** (any n): breadth-first by number of placed components, each layer
-//!   deduplicated in a hash set, keeping two layers in memory.
+//! - **layers** (any n): breadth-first by number of placed components, keeping two layers
+//!   in memory; under the basic rule each state is made once, from its canonical parent
+//!   (`StepModel::canonical_steps`), with hard criteria a layer is deduplicated in a hash
+//!   set.
 //!
 //! Edges are counted per state as the popcount of the set of enabled components.
 
@@ -238,31 +240,53 @@ fn layers<S: StateSet>(m: &StepModel<S>, max_states: u64) -> Result<Counts, Plan
                 hint: "the graph is too large to enumerate",
             });
         }
-        let mut next: FastSet<S> = FastSet::default();
-        for &s in &layer {
-            m.candidates(s).for_each(|c| {
-                if !m.has_hard || m.rate(s, c).is_some() {
-                    next.insert(s.with(c));
-                    edges += 1;
-                }
-            });
-            // One layer alone can pass the limit many times over (C(64, 32) states):
-            // stop while it is being built, not after.
-            if states + next.len() as u64 > max_states {
-                return Err(PlanError::TooManyStates {
-                    limit: max_states,
-                    found: states + next.len() as u64,
-                    hint: "the graph is too large to enumerate",
+        let too_many = |found: u64| PlanError::TooManyStates {
+            limit: max_states,
+            found,
+            hint: "the graph is too large to enumerate",
+        };
+        let next: Vec<S> = if m.has_hard {
+            // Hard criteria cut steps, so a state's canonical parent may be unreachable:
+            // deduplicate in a hash set.
+            let mut next: FastSet<S> = FastSet::default();
+            for &s in &layer {
+                m.candidates(s).for_each(|c| {
+                    if m.rate(s, c).is_some() {
+                        next.insert(s.with(c));
+                        edges += 1;
+                    }
                 });
+                // One layer alone can pass the limit many times over (C(64, 32)
+                // states): stop while it is being built, not after.
+                if states + next.len() as u64 > max_states {
+                    return Err(too_many(states + next.len() as u64));
+                }
             }
-        }
-        // a hash set entry costs about its key plus a control byte, at most 8/7 full
-        let set_bytes = next.capacity() as u64 * (size + 1);
-        peak = peak.max(layer.capacity() as u64 * size + set_bytes + next.len() as u64 * size);
+            // a hash set entry costs about its key plus a control byte, at most 8/7 full
+            let set_bytes = next.capacity() as u64 * (size + 1);
+            peak = peak.max(layer.capacity() as u64 * size + set_bytes + next.len() as u64 * size);
+            next.into_iter().collect()
+        } else {
+            // Every support-closed state is reachable: each is made once, from its
+            // canonical parent, and needs no set.
+            let mut next: Vec<S> = Vec::new();
+            for &s in &layer {
+                edges += u64::from(m.candidates(s).count());
+                let steps = m.canonical_steps(s);
+                if states + next.len() as u64 + u64::from(steps.count()) > max_states {
+                    return Err(too_many(
+                        states + next.len() as u64 + u64::from(steps.count()),
+                    ));
+                }
+                steps.for_each(|c| next.push(s.with(c)));
+            }
+            peak = peak.max((layer.capacity() + next.capacity()) as u64 * size);
+            next
+        };
         if next.is_empty() {
             break;
         }
-        layer = next.into_iter().collect();
+        layer = next;
     }
     counts.resize(m.n + 1, 0);
     Ok((states, edges, counts, peak))

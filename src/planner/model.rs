@@ -61,6 +61,8 @@ pub(crate) struct StepModel<S> {
     ground: S,
     supported: Vec<(usize, S)>,
     support: Vec<S>,
+    /// Per component, the components standing on it (the inverse of `support`).
+    dependents: Vec<S>,
     local: Vec<Local<S>>,
     gripper_rule: bool,
     basic: u32,
@@ -107,6 +109,7 @@ impl<S: StateSet> StepModel<S> {
             ground: S::empty(),
             supported: Vec::new(),
             support: Vec::with_capacity(n),
+            dependents: vec![S::empty(); n],
             local: Vec::with_capacity(n),
             gripper_rule: criteria.gripper_rule,
             basic: 0,
@@ -139,6 +142,9 @@ impl<S: StateSet> StepModel<S> {
                 danger_cost: 0,
                 danger_hard: false,
             });
+        }
+        for &(i, sup) in &m.supported {
+            sup.for_each(|j| m.dependents[j] = m.dependents[j].with(i));
         }
         m.compile_rules(product, criteria)?;
         Ok(m)
@@ -214,6 +220,38 @@ impl<S: StateSet> StepModel<S> {
             }
         }
         c.and_not(s)
+    }
+
+    /// The placed components no other placed component stands on: taking one of them
+    /// away from a support-closed `s` leaves a support-closed state.
+    pub fn removable(&self, s: S) -> S {
+        let mut r = S::empty();
+        s.for_each(|j| {
+            if !self.dependents[j].intersects(s) {
+                r = r.with(j);
+            }
+        });
+        r
+    }
+
+    /// The candidates `c` of a support-closed `s` for which `s + c` is generated from `s`
+    /// in a canonical enumeration: `s + c` has exactly one parent, `s + c` minus its
+    /// highest-numbered removable component, so the states of a layer come out once each
+    /// and need no deduplication (a plate's layer repeats each state once per removable
+    /// component otherwise). `c` is always removable in `s + c` (nothing in the
+    /// support-closed `s` stands on the unplaced `c`); a removable `j` of `s` stays
+    /// removable unless it supports `c`; so the test is that every removable component
+    /// of `s` above `c` supports `c`.
+    pub fn canonical_steps(&self, s: S) -> S {
+        let removable = self.removable(s);
+        let mut out = S::empty();
+        self.candidates(s).for_each(|c| {
+            let above = removable.and_not(S::first_n(c + 1));
+            if above.is_subset(self.support[c]) {
+                out = out.with(c);
+            }
+        });
+        out
     }
 
     /// Whether every placed component has its bottom neighbours placed.

@@ -328,6 +328,12 @@ fn dense_pass<S: StateSet, T: Cell>(m: &StepModel<S>, tables: &[&Vec<T>]) {
 }
 
 /// All support-closed states, layer by layer; `None` when there are more than `cap`.
+///
+/// Each state is made once, from its canonical parent (`StepModel::canonical_steps`), so
+/// the layers hold exactly the states and the count is checked as they are made: an
+/// 85-part model whose states pass the cap is refused after `cap` states, not after
+/// sorting a layer with every state repeated once per parent (ten gigabytes and a minute
+/// for `quad_nested.mpd` under a one-gigabyte budget).
 pub(crate) fn support_closed_layers<S: StateSet>(
     m: &StepModel<S>,
     cap: u64,
@@ -337,16 +343,15 @@ pub(crate) fn support_closed_layers<S: StateSet>(
     loop {
         let mut next: Vec<S> = Vec::new();
         for &s in layers.last().expect("at least one layer") {
-            m.candidates(s).for_each(|c| next.push(s.with(c)));
+            let steps = m.canonical_steps(s);
+            total += u64::from(steps.count());
+            if total > cap {
+                return None;
+            }
+            steps.for_each(|c| next.push(s.with(c)));
         }
         if next.is_empty() {
             return Some(layers);
-        }
-        next.sort_unstable();
-        next.dedup();
-        total += next.len() as u64;
-        if total > cap {
-            return None;
         }
         layers.push(next);
     }
@@ -369,5 +374,67 @@ mod tests {
             })
             .collect();
         assert!(low.len() > 900, "{} distinct low parts", low.len());
+    }
+
+    /// Checks that the canonical layers of `product` hold every support-closed state
+    /// exactly once (the subsets that pass `support_closed`, tested one by one), each in
+    /// the layer of its size, and that the cap stops the enumeration at the count.
+    fn check_layers(product: &crate::cell::Product) -> Result<(), String> {
+        let m = StepModel::<u64>::new(product, &crate::planner::Criteria::default()).unwrap();
+        let layers = support_closed_layers(&m, u64::MAX).unwrap();
+        for (k, layer) in layers.iter().enumerate() {
+            if !layer.iter().all(|s| s.count() as usize == k) {
+                return Err(format!("layer {k} holds a state of another size"));
+            }
+        }
+        let mut made: Vec<u64> = layers.iter().flatten().copied().collect();
+        let len = made.len();
+        made.sort_unstable();
+        made.dedup();
+        if made.len() != len {
+            return Err(format!("{} states made more than once", len - made.len()));
+        }
+        let closed: Vec<u64> = (0..1u64 << m.n).filter(|&s| m.support_closed(s)).collect();
+        if made != closed {
+            return Err(format!(
+                "{} states made, {} support-closed",
+                len,
+                closed.len()
+            ));
+        }
+        if support_closed_layers(&m, len as u64 - 1).is_some() {
+            return Err("a cap below the count did not stop it".into());
+        }
+        if support_closed_layers(&m, len as u64).is_none() {
+            return Err("a cap of the count stopped it".into());
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn canonical_layers_of_the_generated_models_are_their_support_closed_states() {
+        for name in ["plane-12", "slab-10", "block-12", "stack-12", "tower-5"] {
+            let product = name.parse::<crate::cell::ModelSpec>().unwrap().generate();
+            check_layers(&product).unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+    }
+
+    proptest::proptest! {
+        /// Random heaps of unit cubes: towers, bridges (a cube on two), overhangs.
+        #[test]
+        fn canonical_layers_of_random_heaps_are_their_support_closed_states(
+            cells in proptest::collection::vec((0i64..3, 0i64..3, 0i64..4), 1..14),
+        ) {
+            use crate::cell::{Component, Product};
+            let mut comps: Vec<Component> = Vec::new();
+            for (x, y, z) in cells {
+                let c = Component::unit_cube(format!("c{}", comps.len()), x, y, z);
+                if !comps.iter().any(|o| o.intersects(&c)) {
+                    comps.push(c);
+                }
+            }
+            let product = Product::new("random", comps).unwrap();
+            proptest::prop_assert_eq!(check_layers(&product), Ok(()));
+        }
     }
 }
