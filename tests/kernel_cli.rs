@@ -87,7 +87,8 @@ fn print_internal_shows_join_orders_then_the_networks_activity() {
 
 /// A production with more variables than a variable number holds (an attribute path of
 /// 65,535 steps names one per step, with `<s>` one more) is bad input, not a panic: the
-/// count used to wrap to a small number and the matcher indexed past its bindings.
+/// count used to wrap to a small number and the matcher indexed past its bindings. `check`
+/// says so too (it loads what passes its checks into a scratch agent).
 #[test]
 fn a_production_with_too_many_variables_exits_2() {
     let path = std::env::temp_dir().join(format!("cognicell-deep-{}.soar", std::process::id()));
@@ -97,17 +98,18 @@ fn a_production_with_too_many_variables_exits_2() {
         format!("sp {{deep (state <s> ^superstate nil ^{chain} <x>) --> (write <x>)}}\n"),
     )
     .unwrap();
-    let out = cognicell()
-        .args(["run", "--decisions", "1"])
-        .arg(&path)
-        .output()
-        .unwrap();
+    let outs: Vec<_> = [&["run", "--decisions", "1"][..], &["check"][..]]
+        .iter()
+        .map(|args| cognicell().args(*args).arg(&path).output().unwrap())
+        .collect();
     std::fs::remove_file(&path).unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        err.contains("production deep has 65536 variables in its conditions; at most 65535"),
-        "{}",
-        &err[..err.len().min(400)]
-    );
+    for out in outs {
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(
+            err.contains("production deep has 65536 variables in its conditions; at most 65535"),
+            "{}",
+            &err[..err.len().min(400)]
+        );
+    }
 }

@@ -1,6 +1,10 @@
 //! `cognicell check FILE... [--lenient]`: load rule files (following `source`, expanding
 //! `gp`), make Soar's pre-load checks, print every problem with its place, and a summary.
-//! Exit code 0 when there is no error (warnings are fine), 2 otherwise.
+//! A file that passes the checks is also loaded into a scratch agent (one for all the
+//! files, in their order, as `run` loads them), so that what `run`
+//! would still refuse (a production the matcher cannot compile, a directive with a bad
+//! argument) is reported here too. Exit code 0 when there is no error (warnings are fine),
+//! 2 otherwise.
 
 use crate::lang::{Severity, check, load};
 use std::io::IsTerminal;
@@ -40,10 +44,17 @@ pub fn check_files(args: &CheckArgs, color: bool) -> (String, Summary) {
     };
     let mut out = String::new();
     let mut sum = Summary::default();
+    // One scratch agent for all the files, as `run` loads them (a later file may excise
+    // or redefine a production of an earlier one).
+    let mut agent = crate::kernel::Agent::new(0);
     for path in &args.files {
         let mut loaded = load::load_file(path, &options);
         let more = check::check(&loaded);
         loaded.diagnostics.extend(more);
+        if !loaded.diagnostics.iter().any(|d| d.is_error()) {
+            let (_, refused) = agent.load(&loaded);
+            loaded.diagnostics.extend(refused);
+        }
         loaded.diagnostics.sort_by_key(|d| (d.file, d.span.start));
         for d in &loaded.diagnostics {
             out.push_str(&d.render(&loaded.sources, color));
