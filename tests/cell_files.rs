@@ -90,6 +90,15 @@ fn toml_errors_name_file_line_and_field() {
         matches!(&e, FileError::Orientation { line: Some(15), .. }),
         "{e}"
     );
+    // finite components whose length overflows are the orientation's fault, not the size's
+    for q in ["1e308, 1e308, 0, 0", "0, 0, 0, 0", "nan, 0, 0, 1"] {
+        let huge = TWO.replace("0.7071067811865476, 0, 0, 0.7071067811865476", q);
+        let e = parse_toml(&huge, "huge.toml").unwrap_err();
+        assert!(
+            matches!(&e, FileError::Orientation { line: Some(15), field, .. } if field == "component[1].orientation"),
+            "[{q}]: {e}"
+        );
+    }
     let dup = TWO.replace("name = \"top\"", "name = \"base\"");
     let e = parse_toml(&dup, "dup.toml").unwrap_err();
     assert!(e.to_string().contains("component[1].name"), "{e}");

@@ -234,8 +234,14 @@ fn build(
                     field: format!("component[{i}].orientation"),
                     message,
                 };
-                if !q.coords.iter().all(|v| v.is_finite()) || q.norm() < 1e-9 {
-                    return Err(bad("expected a non-zero quaternion [w, x, y, z]".into()));
+                // The length is checked too: finite components can square past f64's
+                // range ([1e308, 1e308, 0, 0]), and normalising by an infinite length
+                // gave a NaN box that was then blamed on the size.
+                let norm = q.norm();
+                if !q.coords.iter().all(|v| v.is_finite()) || !norm.is_finite() || norm < 1e-9 {
+                    return Err(bad(
+                        "expected a non-zero quaternion [w, x, y, z] of finite length".into(),
+                    ));
                 }
                 let q = UnitQuaternion::from_quaternion(q);
                 size = rotated_size(size, &q).map_err(bad)?;
