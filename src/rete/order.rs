@@ -241,6 +241,7 @@ pub(crate) fn mentioned(c: &Cond, out: &mut Vec<Var>) {
 fn best_positive(
     conds: &[Cond],
     pos: &[usize],
+    reach: &Reach,
     bound: &[bool],
     when: &[usize],
     hints: &Hints,
@@ -263,7 +264,7 @@ fn best_positive(
         // adds no partial matches beyond the values it tests: it goes before any pattern
         // that binds something, however promising that one's look-ahead.
         let binds = eq_vars(p).any(|v| !bound[v as usize]);
-        let ahead = lookahead(conds, pos, p, raw, bound, hints, &mut after);
+        let ahead = lookahead(conds, reach, p, raw, bound, hints, &mut after);
         let key = (binds, raw * ahead, recency(p));
         let better = match best {
             None => true,
@@ -289,10 +290,10 @@ fn best_positive(
 /// chains of unconstrained objects (Towers of Hanoi's success test: 2^k partial matches).
 /// A check counts only if it could not be had as cheaply now, on its own (a preference
 /// rule's `(<o2> ^name path-done)` is better found by name than through every proposed
-/// operator). `raw` is `p`'s own cost; `after` is scratch space the size of `bound`.
+/// operator). `raw` is `p`'s own cost; `after` is a copy of `bound`, left as it came.
 fn lookahead(
     conds: &[Cond],
-    pos: &[usize],
+    reach: &Reach,
     p: &Pattern,
     raw: f64,
     bound: &[bool],
@@ -303,36 +304,75 @@ fn lookahead(
     if fresh.is_empty() {
         return 1.0;
     }
-    after.copy_from_slice(bound);
     for &v in &fresh {
         after[v as usize] = true;
     }
     let mut f: f64 = 1.0;
-    for &j in pos {
-        let Cond::Pos(q) = &conds[j] else { continue };
-        if std::ptr::eq(q, p) {
-            continue;
-        }
-        let reaches =
-            q.id.iter()
-                .any(|t| matches!(t, Test::Eq(Operand::Var(v)) if fresh.contains(v)));
-        let value_known = q.value.iter().any(|t| match t {
-            Test::Eq(Operand::Const(_)) => true,
-            Test::Eq(Operand::Var(v)) => after[*v as usize],
-            _ => false,
-        });
-        let [id, attr, value] = q.fields().map(|fl| field_known(fl, after));
-        if reaches
-            && value_known
-            && id != Known::Free
-            && attr != Known::Free
-            && value != Known::Free
-            && cost(q, bound, hints) >= raw
-        {
-            f *= 0.5;
+    // Only the patterns whose identifier is one of the fresh variables can count: look
+    // them up instead of passing over every pattern left (a rule of a thousand
+    // conditions was planned in cubic time).
+    for (n, &v) in fresh.iter().enumerate() {
+        for &j in &reach.by_id[v as usize] {
+            if !reach.live[j] {
+                continue;
+            }
+            let Cond::Pos(q) = &conds[j] else { continue };
+            // once per pattern, however many of the fresh variables it is reached by
+            let seen =
+                q.id.iter()
+                    .any(|t| matches!(t, Test::Eq(Operand::Var(u)) if fresh[..n].contains(u)));
+            if seen || std::ptr::eq(q, p) {
+                continue;
+            }
+            let value_known = q.value.iter().any(|t| match t {
+                Test::Eq(Operand::Const(_)) => true,
+                Test::Eq(Operand::Var(v)) => after[*v as usize],
+                _ => false,
+            });
+            let [id, attr, value] = q.fields().map(|fl| field_known(fl, after));
+            if value_known
+                && id != Known::Free
+                && attr != Known::Free
+                && value != Known::Free
+                && cost(q, bound, hints) >= raw
+            {
+                f *= 0.5;
+            }
         }
     }
+    for &v in &fresh {
+        after[v as usize] = false;
+    }
     f.max(0.25)
+}
+
+/// The positive patterns still to be placed, found by the variable their identifier
+/// field tests (what `lookahead` asks).
+struct Reach {
+    /// Per variable, the positive conditions of the level whose identifier tests it.
+    by_id: Vec<Vec<usize>>,
+    /// Per condition, whether it is a positive pattern not placed yet.
+    live: Vec<bool>,
+}
+
+impl Reach {
+    fn new(conds: &[Cond], pos: &[usize], vars: usize) -> Reach {
+        let mut by_id = vec![Vec::new(); vars];
+        let mut live = vec![false; conds.len()];
+        for &i in pos {
+            live[i] = true;
+            if let Cond::Pos(p) = &conds[i] {
+                for t in &p.id {
+                    if let Test::Eq(Operand::Var(v)) = t
+                        && by_id[*v as usize].last() != Some(&i)
+                    {
+                        by_id[*v as usize].push(i);
+                    }
+                }
+            }
+        }
+        Reach { by_id, live }
+    }
 }
 
 /// The order (indices into `conds`) in which to build the conditions of one level (the
@@ -373,9 +413,10 @@ pub(crate) fn plan(conds: &[Cond], bound_before: &[bool], hints: &Hints) -> Vec<
         }
         !later
     });
+    let mut reach = Reach::new(conds, &pos, bound.len());
     let mut order = Vec::with_capacity(conds.len());
     loop {
-        let best = best_positive(conds, &pos, &bound, &when, hints);
+        let best = best_positive(conds, &pos, &reach, &bound, &when, hints);
         // A check (a pattern whose fields are all known) filters as cheaply as a
         // negation and keeps the chains of similar productions alike, so it goes first.
         let check = best.is_some_and(|(_, c)| c < 1.0);
@@ -390,6 +431,7 @@ pub(crate) fn plan(conds: &[Cond], bound_before: &[bool], hints: &Hints) -> Vec<
         }
         let Some((k, _)) = best else { break };
         let i = pos.remove(k);
+        reach.live[i] = false;
         order.push(i);
         // Binding rank: later steps first; within a step the value field (the object
         // reached) before the identifier (the object we came from).
