@@ -408,17 +408,19 @@ impl Walker<'_> {
             let world_offset = offset + matrix * r.offset;
             let world_matrix = matrix * r.matrix;
             if let Some(&child) = self.names.get(&r.name.to_ascii_lowercase()) {
-                let (file, line, name) = (self.file.to_string(), number, r.name.to_string());
                 if child == sub || self.open.contains(&child) {
-                    return Err(LdrawError::Cycle { file, line, name });
+                    return Err(LdrawError::Cycle {
+                        file: self.file.to_string(),
+                        line: number,
+                        name: r.name.to_string(),
+                    });
                 }
                 if depth >= MAX_DEPTH {
-                    let max = MAX_DEPTH;
                     return Err(LdrawError::TooDeep {
-                        file,
-                        line,
-                        name,
-                        max,
+                        file: self.file.to_string(),
+                        line: number,
+                        name: r.name.to_string(),
+                        max: MAX_DEPTH,
                     });
                 }
                 self.open.push(sub);

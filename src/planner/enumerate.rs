@@ -9,7 +9,7 @@
 //!   component only increases the number, so every predecessor is swept first;
 //! - **layers** (any n): breadth-first by number of placed components, keeping two layers
 //!   in memory; under the basic rule each state is made once, from its canonical parent
-//!   (`StepModel::canonical_steps`), with hard criteria a layer is deduplicated in a hash
+//!   (`StepModel::next_layer`), with hard criteria a layer is deduplicated in a hash
 //!   set.
 //!
 //! Edges are counted per state as the popcount of the set of enabled components.
@@ -269,17 +269,11 @@ fn layers<S: StateSet>(m: &StepModel<S>, max_states: u64) -> Result<Counts, Plan
         } else {
             // Every support-closed state is reachable: each is made once, from its
             // canonical parent, and needs no set.
-            let mut next: Vec<S> = Vec::new();
-            for &s in &layer {
-                edges += u64::from(m.candidates(s).count());
-                let steps = m.canonical_steps(s);
-                if states + next.len() as u64 + u64::from(steps.count()) > max_states {
-                    return Err(too_many(
-                        states + next.len() as u64 + u64::from(steps.count()),
-                    ));
-                }
-                steps.for_each(|c| next.push(s.with(c)));
-            }
+            let next = m
+                .next_layer(&layer, max_states - states, |_, c| {
+                    edges += u64::from(c.count())
+                })
+                .map_err(|made| too_many(states + made))?;
             peak = peak.max((layer.capacity() + next.capacity()) as u64 * size);
             next
         };

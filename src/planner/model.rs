@@ -224,7 +224,7 @@ impl<S: StateSet> StepModel<S> {
 
     /// The placed components no other placed component stands on: taking one of them
     /// away from a support-closed `s` leaves a support-closed state.
-    pub fn removable(&self, s: S) -> S {
+    fn removable(&self, s: S) -> S {
         let mut r = S::empty();
         s.for_each(|j| {
             if !self.dependents[j].intersects(s) {
@@ -240,18 +240,43 @@ impl<S: StateSet> StepModel<S> {
     /// and need no deduplication (a plate's layer repeats each state once per removable
     /// component otherwise). `c` is always removable in `s + c` (nothing in the
     /// support-closed `s` stands on the unplaced `c`); a removable `j` of `s` stays
-    /// removable unless it supports `c`; so the test is that every removable component
-    /// of `s` above `c` supports `c`.
-    pub fn canonical_steps(&self, s: S) -> S {
+    /// removable unless `c` stands on it; so the test is that every removable component
+    /// of `s` above `c` supports `c`. `candidates` is `self.candidates(s)`.
+    fn canonical_steps(&self, s: S, candidates: S) -> S {
         let removable = self.removable(s);
         let mut out = S::empty();
-        self.candidates(s).for_each(|c| {
+        candidates.for_each(|c| {
             let above = removable.and_not(S::first_n(c + 1));
             if above.is_subset(self.support[c]) {
                 out = out.with(c);
             }
         });
         out
+    }
+
+    /// The support-closed states one component larger than those of `layer` (itself all
+    /// the support-closed states of one size), each made once, from its canonical parent
+    /// (`canonical_steps`), so that no layer is sorted or hashed to drop repeats;
+    /// `Err(made)` as soon as more than `room` are made. `each` sees every state of
+    /// `layer` with its candidates (graph stats counts them as edges).
+    pub fn next_layer(
+        &self,
+        layer: &[S],
+        room: u64,
+        mut each: impl FnMut(S, S),
+    ) -> Result<Vec<S>, u64> {
+        let mut next = Vec::new();
+        for &s in layer {
+            let candidates = self.candidates(s);
+            each(s, candidates);
+            let steps = self.canonical_steps(s, candidates);
+            let made = next.len() as u64 + u64::from(steps.count());
+            if made > room {
+                return Err(made);
+            }
+            steps.for_each(|c| next.push(s.with(c)));
+        }
+        Ok(next)
     }
 
     /// Whether every placed component has its bottom neighbours placed.

@@ -329,11 +329,11 @@ fn dense_pass<S: StateSet, T: Cell>(m: &StepModel<S>, tables: &[&Vec<T>]) {
 
 /// All support-closed states, layer by layer; `None` when there are more than `cap`.
 ///
-/// Each state is made once, from its canonical parent (`StepModel::canonical_steps`), so
-/// the layers hold exactly the states and the count is checked as they are made: an
-/// 85-part model whose states pass the cap is refused after `cap` states, not after
-/// sorting a layer with every state repeated once per parent (ten gigabytes and a minute
-/// for `quad_nested.mpd` under a one-gigabyte budget).
+/// Each state is made once (`StepModel::next_layer`), so the layers hold exactly the
+/// states and the count is checked as they are made: an 85-part model whose states pass
+/// the cap is refused after `cap` states, not after sorting a layer with every state
+/// repeated once per parent (ten gigabytes and a minute for `quad_nested.mpd` under a
+/// one-gigabyte budget).
 pub(crate) fn support_closed_layers<S: StateSet>(
     m: &StepModel<S>,
     cap: u64,
@@ -341,18 +341,14 @@ pub(crate) fn support_closed_layers<S: StateSet>(
     let mut layers: Vec<Vec<S>> = vec![vec![S::empty()]];
     let mut total = 1u64;
     loop {
-        let mut next: Vec<S> = Vec::new();
-        for &s in layers.last().expect("at least one layer") {
-            let steps = m.canonical_steps(s);
-            total += u64::from(steps.count());
-            if total > cap {
-                return None;
-            }
-            steps.for_each(|c| next.push(s.with(c)));
-        }
+        let last = layers.last().expect("at least one layer");
+        let next = m
+            .next_layer(last, cap.saturating_sub(total), |_, _| {})
+            .ok()?;
         if next.is_empty() {
             return Some(layers);
         }
+        total += next.len() as u64;
         layers.push(next);
     }
 }
@@ -411,30 +407,58 @@ mod tests {
         Ok(())
     }
 
+    /// Random walls of bricks one or two units long (four wide, two deep, four high),
+    /// so that a brick may stand on two: a component with several bottom neighbours,
+    /// whose removal order the canonical parent must get right. (Heaps of unit cubes,
+    /// where each stands on at most one, go through the same `StepModel::next_layer` in
+    /// `tests/planner_counts.rs`: the layers method against the closure and bitmap
+    /// counts, layer by layer.)
+    fn walls() -> impl proptest::strategy::Strategy<Value = crate::cell::Product> {
+        use proptest::strategy::Strategy;
+        let brick = (0i64..4, 0i64..2, 0i64..4, proptest::bool::ANY);
+        proptest::collection::vec(brick, 1..16).prop_map(|bricks| {
+            let mut comps: Vec<crate::cell::Component> = Vec::new();
+            for (x, y, z, long) in bricks {
+                let mut c = crate::cell::Component::unit_cube(format!("b{}", comps.len()), x, y, z);
+                if long {
+                    c.size.x = 2.0;
+                }
+                if !comps.iter().any(|o| o.intersects(&c)) {
+                    comps.push(c);
+                }
+            }
+            crate::cell::Product::new("wall", comps).unwrap()
+        })
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn canonical_layers_of_random_brick_walls_are_their_support_closed_states(product in walls()) {
+            proptest::prop_assert_eq!(check_layers(&product), Ok(()));
+        }
+    }
+
+    /// Enough of the random walls have a bridge that the property above tests it.
+    #[test]
+    fn random_brick_walls_include_bridges() {
+        use proptest::strategy::{Strategy, ValueTree};
+        let mut runner = proptest::test_runner::TestRunner::deterministic();
+        let bridged = (0..100)
+            .filter(|_| {
+                let product = walls().new_tree(&mut runner).unwrap().current();
+                let m =
+                    StepModel::<u64>::new(&product, &crate::planner::Criteria::default()).unwrap();
+                (0..m.n).any(|c| m.support_of(c).count() > 1)
+            })
+            .count();
+        assert!(bridged >= 10, "{bridged} of 100 walls have a bridge");
+    }
+
     #[test]
     fn canonical_layers_of_the_generated_models_are_their_support_closed_states() {
         for name in ["plane-12", "slab-10", "block-12", "stack-12", "tower-5"] {
             let product = name.parse::<crate::cell::ModelSpec>().unwrap().generate();
             check_layers(&product).unwrap_or_else(|e| panic!("{name}: {e}"));
-        }
-    }
-
-    proptest::proptest! {
-        /// Random heaps of unit cubes: towers, bridges (a cube on two), overhangs.
-        #[test]
-        fn canonical_layers_of_random_heaps_are_their_support_closed_states(
-            cells in proptest::collection::vec((0i64..3, 0i64..3, 0i64..4), 1..14),
-        ) {
-            use crate::cell::{Component, Product};
-            let mut comps: Vec<Component> = Vec::new();
-            for (x, y, z) in cells {
-                let c = Component::unit_cube(format!("c{}", comps.len()), x, y, z);
-                if !comps.iter().any(|o| o.intersects(&c)) {
-                    comps.push(c);
-                }
-            }
-            let product = Product::new("random", comps).unwrap();
-            proptest::prop_assert_eq!(check_layers(&product), Ok(()));
         }
     }
 }
