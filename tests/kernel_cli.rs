@@ -113,3 +113,51 @@ fn a_production_with_too_many_variables_exits_2() {
         );
     }
 }
+
+/// `excise` is judged by the kernel, which knows every file loaded so far: a production of
+/// an earlier file is excised without a word (a per-file check used to warn "no production
+/// of that name is loaded" here), and an unknown name is one error, not an error and a
+/// warning about the same line.
+#[test]
+fn excise_sees_earlier_files_and_reports_an_unknown_name_once() {
+    let dir = std::env::temp_dir().join(format!("cognicell-excise-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let a = dir.join("a.soar");
+    let b = dir.join("b.soar");
+    let c = dir.join("c.soar");
+    std::fs::write(
+        &a,
+        "sp {a (state <s> ^superstate nil) --> (<s> ^x 1)}\nsp {halt (state <s> ^superstate nil) --> (halt)}\n",
+    )
+    .unwrap();
+    std::fs::write(&b, "excise a\n").unwrap();
+    std::fs::write(&c, "excise nosuch\n").unwrap();
+    let run = |cmd: &str, files: &[&std::path::Path]| {
+        let mut command = cognicell();
+        command.arg(cmd);
+        if cmd == "run" {
+            command.args(["--decisions", "5"]);
+        }
+        command.args(files).output().unwrap()
+    };
+    for cmd in ["run", "check"] {
+        let out = run(cmd, &[&a, &b]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{cmd}: {err}");
+        assert!(!err.contains("excise"), "{cmd}: {err}");
+
+        let out = run(cmd, &[&a, &c]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{cmd}: {err}");
+        assert_eq!(err.matches("excise nosuch").count(), 1, "{cmd}: {err}");
+        assert!(
+            err.contains("no production named nosuch") && err.contains("c.soar:1:1"),
+            "{cmd}: {err}"
+        );
+        assert!(
+            !err.contains("⚠") && !err.contains("warning"),
+            "{cmd}: {err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

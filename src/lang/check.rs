@@ -62,24 +62,16 @@ pub fn check(loaded: &Loaded) -> Vec<Diagnostic> {
                     );
                 }
             }
+            // An excised production may be defined again without a warning. Whether the
+            // name is loaded at all is the kernel's to say (`Agent::load`, an error as in
+            // Soar): it alone sees the productions of the files loaded before this one.
             LoadedItem::Directive {
                 directive: Directive::Excise(target),
-                file,
-                span,
+                ..
             } => match target {
                 ExciseTarget::Names(names) => {
                     for n in names {
-                        if defined.remove(n.as_str()).is_none() {
-                            out.push(
-                                Diagnostic::warning(
-                                    "lang::excise-unknown",
-                                    *span,
-                                    format!("`excise {n}`: no production of that name is loaded"),
-                                )
-                                .with_label("nothing to excise")
-                                .in_file(*file),
-                            );
-                        }
+                        defined.remove(n.as_str());
                     }
                 }
                 _ => defined.clear(),
