@@ -4,7 +4,7 @@
 use crate::cell::file::load_product;
 use crate::cell::ldraw::{self, LdrawOptions, PartTable};
 use crate::cell::{ModelSpec, Product};
-use crate::planner::{Criteria, EnumerateOptions, Method, StateGraph, enumerate};
+use crate::planner::{Criteria, EnumerateOptions, Method, PlanError, StateGraph, enumerate};
 use clap::{Args, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -74,8 +74,11 @@ pub enum GraphAction {
 pub enum MethodArg {
     /// Choose from size and rules.
     Auto,
-    /// Test every subset for support closure (basic rule).
+    /// Test every subset for support closure (basic rule, n ≤ 40).
     Closure,
+    /// Walk the tree of canonical parents depth first (basic rule; memory in proportion to
+    /// the components, not the states).
+    Tree,
     /// Forward sweep with a visited bit-vector.
     Bitmap,
     /// Layer-by-layer sweep.
@@ -160,6 +163,7 @@ fn stats(source: &ProductSource, method: MethodArg, json: bool) -> ExitCode {
     let method = match method {
         MethodArg::Auto => Method::Auto,
         MethodArg::Closure => Method::Closure,
+        MethodArg::Tree => Method::Tree,
         MethodArg::Bitmap => Method::Bitmap,
         MethodArg::Layers => Method::Layers,
     };
@@ -183,6 +187,8 @@ fn stats(source: &ProductSource, method: MethodArg, json: bool) -> ExitCode {
             );
             ExitCode::SUCCESS
         }
+        // A method that does not apply is the user's choice: bad input.
+        Err(e @ PlanError::MethodUnsuited { .. }) => input_error(e),
         Err(e) => runtime_error(e),
     }
 }

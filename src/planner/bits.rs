@@ -33,6 +33,8 @@ pub trait StateSet: Copy + Eq + Ord + Hash + Debug + Send + Sync + 'static {
     fn count(&self) -> u32;
     /// Call `f` for every element, in increasing order.
     fn for_each(self, f: impl FnMut(usize));
+    /// The smallest element.
+    fn first(&self) -> Option<usize>;
     /// Bits `lo..lo + len` as an integer (`len <= 64`), for table indices.
     fn extract(&self, lo: usize, len: usize) -> u64;
     /// The set whose elements `lo..lo + 64` are the bits of `v` (the inverse of `extract`).
@@ -92,6 +94,9 @@ impl StateSet for u64 {
             f(m.trailing_zeros() as usize);
             m &= m - 1;
         }
+    }
+    fn first(&self) -> Option<usize> {
+        (*self != 0).then(|| self.trailing_zeros() as usize)
     }
     fn extract(&self, lo: usize, len: usize) -> u64 {
         if lo >= 64 {
@@ -160,6 +165,10 @@ impl<const W: usize> StateSet for Bits<W> {
         for (w, word) in self.0.iter().enumerate() {
             word.for_each(|i| f(64 * w + i));
         }
+    }
+    fn first(&self) -> Option<usize> {
+        let w = self.0.iter().position(|&w| w != 0)?;
+        Some(64 * w + self.0[w].trailing_zeros() as usize)
     }
     fn extract(&self, lo: usize, len: usize) -> u64 {
         let (w, shift) = (lo / 64, lo % 64);

@@ -1,9 +1,15 @@
 //! Counting the states and edges of a state graph by enumeration, without storing it.
 //!
-//! Three methods, chosen by [`Method::Auto`] from the product size and the rules:
+//! Four methods, chosen by [`Method::Auto`] from the product and the rules:
 //! - **closure** (basic rule only): a set of components is a reachable state exactly when
 //!   every member's bottom neighbours are members (place them bottom-up), so every subset
-//!   is tested independently, in parallel chunks, with no visited set at all;
+//!   is tested independently, in parallel chunks, with no visited set at all — the
+//!   fastest per subset, so chosen where most subsets are states (at most three of 30 or
+//!   fewer components off the ground);
+//! - **tree** (basic rule only, any n): every support-closed state has one canonical
+//!   parent (`StepModel::canonical_steps`), so the states form a tree, walked depth first
+//!   in parallel subtrees holding only a path each (`StepModel::walk_subtree`): time in
+//!   proportion to the states, memory to the number of components;
 //! - **bitmap** (any hard criteria, n ≤ 32): a forward sweep over states in increasing
 //!   numeric order with a dense visited bit-vector of 2^n bits (2 MB for n = 24); adding a
 //!   component only increases the number, so every predecessor is swept first;
@@ -27,10 +33,14 @@ use std::time::Instant;
 /// How to enumerate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum Method {
-    /// Closure for the basic rule and n ≤ 30, bitmap with hard criteria and n ≤ 30, else layers.
+    /// Under the basic rule closure where most subsets are states (n ≤ 30, at most three
+    /// components off the ground), else tree; with hard criteria bitmap for n ≤ 30, else
+    /// layers.
     Auto,
     /// Test every subset for support closure (basic rule only, n ≤ 40).
     Closure,
+    /// Walk the tree of canonical parents depth first (basic rule only).
+    Tree,
     /// Forward sweep with a dense visited bit-vector (n ≤ 32).
     Bitmap,
     /// Layer-by-layer breadth-first sweep.
@@ -87,7 +97,18 @@ pub fn enumerate(
 ) -> Result<GraphStats, PlanError> {
     let n = product.len();
     let method = match options.method {
-        Method::Auto if n <= 30 && !criteria.has_hard() => Method::Closure,
+        Method::Auto if !criteria.has_hard() => {
+            // At least 2^ground of the 2^n subsets are states: the closure test of every
+            // subset (a few ns each) wins where that is an eighth or more, the tree walk
+            // (tens of ns per state) elsewhere — 4 s against 0.05 s on stack-30.
+            let ground = StepModel::<Bits<8>>::new(product, criteria)
+                .map_or(0, |m| m.ground_count() as usize);
+            if n <= 30 && ground + 3 >= n {
+                Method::Closure
+            } else {
+                Method::Tree
+            }
+        }
         Method::Auto if n <= 30 => Method::Bitmap,
         Method::Auto => Method::Layers,
         m => m,
@@ -98,18 +119,40 @@ pub fn enumerate(
             closure(&StepModel::<u64>::new(product, criteria)?)
         }
         Method::Closure => {
-            return Err(PlanError::TooManyStates {
-                limit: 1 << 40,
-                found: 0,
-                hint: "the closure method needs the basic rule only and at most 40 components",
+            return Err(PlanError::MethodUnsuited {
+                method: "closure",
+                needs: "needs the basic rule only and at most 40 components; use tree",
             });
         }
+        Method::Tree if criteria.has_hard() => {
+            return Err(PlanError::MethodUnsuited {
+                method: "tree",
+                needs: "needs the basic rule only (these criteria remove steps); use bitmap or layers",
+            });
+        }
+        Method::Tree => match n {
+            0..=64 => tree(
+                &StepModel::<u64>::new(product, criteria)?,
+                options.max_states,
+            )?,
+            65..=128 => tree(
+                &StepModel::<Bits<2>>::new(product, criteria)?,
+                options.max_states,
+            )?,
+            129..=256 => tree(
+                &StepModel::<Bits<4>>::new(product, criteria)?,
+                options.max_states,
+            )?,
+            _ => tree(
+                &StepModel::<Bits<8>>::new(product, criteria)?,
+                options.max_states,
+            )?,
+        },
         Method::Bitmap if n <= 32 => bitmap(&StepModel::<u64>::new(product, criteria)?),
         Method::Bitmap => {
-            return Err(PlanError::TooManyStates {
-                limit: 1 << 32,
-                found: 0,
-                hint: "the bitmap method needs at most 32 components; use layers",
+            return Err(PlanError::MethodUnsuited {
+                method: "bitmap",
+                needs: "needs at most 32 components; use layers (or tree under the basic rule)",
             });
         }
         _ => match n {
@@ -223,6 +266,77 @@ fn bitmap(m: &StepModel<u64>) -> Counts {
     }
     let peak = (words * 8 + (n + 1) * 8) as u64;
     (layers.iter().sum(), edges, layers, peak)
+}
+
+/// The tree method: the first layers breadth-first until there are enough subtrees to
+/// share among the threads, then each subtree walked depth first on its own.
+fn tree<S: StateSet>(m: &StepModel<S>, max_states: u64) -> Result<Counts, PlanError> {
+    let too_many = || PlanError::TooManyStates {
+        limit: max_states,
+        // Threads pass the limit in no fixed order: say what is certain, the same each run.
+        found: max_states.saturating_add(1),
+        hint: "the graph is too large to enumerate",
+    };
+    let size = std::mem::size_of::<S>() as u64;
+    let (mut layers, mut edges, mut states) = (vec![0u64; m.n + 1], 0u64, 0u64);
+    let mut top = vec![S::empty()];
+    let mut peak = size;
+    let want = 64 * rayon::current_num_threads();
+    while !top.is_empty() && top.len() < want {
+        let next = m
+            .next_layer(&top, max_states - states, |s, c| {
+                layers[s.count() as usize] += 1;
+                edges += u64::from(c.count());
+            })
+            .map_err(|_| too_many())?;
+        states += top.len() as u64;
+        if states > max_states {
+            return Err(too_many());
+        }
+        peak = peak.max((top.capacity() + next.capacity()) as u64 * size);
+        top = next;
+    }
+    // States counted by all threads, in batches, to stop them all at the limit.
+    const BATCH: u64 = 4096;
+    let made = std::sync::atomic::AtomicU64::new(states);
+    let over = std::sync::atomic::AtomicBool::new(false);
+    let walk = |root: &S| {
+        use std::sync::atomic::Ordering::Relaxed;
+        let mut layers = vec![0u64; m.n + 1];
+        let (mut edges, mut batch) = (0u64, 0u64);
+        let done = m.walk_subtree(*root, |s, c| {
+            layers[s.count() as usize] += 1;
+            edges += u64::from(c.count());
+            batch += 1;
+            if batch == BATCH {
+                batch = 0;
+                if made.fetch_add(BATCH, Relaxed) + BATCH > max_states || over.load(Relaxed) {
+                    return false;
+                }
+            }
+            true
+        });
+        if !done || made.fetch_add(batch, Relaxed) + batch > max_states {
+            over.store(true, Relaxed);
+        }
+        (layers, edges)
+    };
+    let (sub, sub_edges) = top.par_iter().map(walk).reduce(
+        || (vec![0u64; m.n + 1], 0),
+        |(mut la, ea), (lb, eb)| {
+            la.iter_mut().zip(&lb).for_each(|(a, b)| *a += b);
+            (la, ea + eb)
+        },
+    );
+    if over.into_inner() {
+        return Err(too_many());
+    }
+    layers.iter_mut().zip(&sub).for_each(|(a, b)| *a += b);
+    edges += sub_edges;
+    // the split's last layer, and each thread's path and counters
+    let threads = rayon::current_num_threads() as u64;
+    peak = peak.max(top.capacity() as u64 * size + threads * (m.n as u64 + 1) * (2 * size + 8));
+    Ok((layers.iter().sum(), edges, layers, peak))
 }
 
 fn layers<S: StateSet>(m: &StepModel<S>, max_states: u64) -> Result<Counts, PlanError> {

@@ -35,6 +35,14 @@ pub enum PlanError {
     /// Costs are so large that path costs would overflow.
     #[error("costs too large: the longest path would cost {0} units")]
     CostOverflow(u128),
+    /// The enumeration method asked for does not apply to this product or these criteria.
+    #[error("the {method} method {needs}")]
+    MethodUnsuited {
+        /// The method's name.
+        method: &'static str,
+        /// What it needs, and what to use instead.
+        needs: &'static str,
+    },
     /// The graph has more states than the limit set for building or drawing it.
     #[error("the state graph has more than {limit} states (found {found} so far); {hint}")]
     TooManyStates {

@@ -279,6 +279,36 @@ impl<S: StateSet> StepModel<S> {
         Ok(next)
     }
 
+    /// Walk, depth first, the support-closed states that hang below `root` (itself one) in
+    /// the tree of canonical parents: every support-closed state has exactly one parent
+    /// (`canonical_steps`), so from the empty state the walk meets each once, holding only
+    /// the path to the current state — a layer of a 34-part plate is gigabytes, the path
+    /// a few hundred bytes (Avis and Fukuda's reverse search). `visit(s, candidates)` sees
+    /// each state, `root` first, with `self.candidates(s)`; the walk stops, returning
+    /// false, when `visit` does.
+    pub fn walk_subtree(&self, root: S, mut visit: impl FnMut(S, S) -> bool) -> bool {
+        let candidates = self.candidates(root);
+        if !visit(root, candidates) {
+            return false;
+        }
+        let mut path = Vec::with_capacity(self.n + 1);
+        path.push((root, self.canonical_steps(root, candidates)));
+        while let Some((s, steps)) = path.last_mut() {
+            let Some(c) = steps.first() else {
+                path.pop();
+                continue;
+            };
+            *steps = steps.without(c);
+            let t = s.with(c);
+            let candidates = self.candidates(t);
+            if !visit(t, candidates) {
+                return false;
+            }
+            path.push((t, self.canonical_steps(t, candidates)));
+        }
+        true
+    }
+
     /// Whether every placed component has its bottom neighbours placed.
     pub fn support_closed(&self, s: S) -> bool {
         self.supported

@@ -374,7 +374,9 @@ mod tests {
 
     /// Checks that the canonical layers of `product` hold every support-closed state
     /// exactly once (the subsets that pass `support_closed`, tested one by one), each in
-    /// the layer of its size, and that the cap stops the enumeration at the count.
+    /// the layer of its size, that the cap stops the enumeration at the count, and that
+    /// the depth-first walk of the same tree (`StepModel::walk_subtree`, graph stats'
+    /// tree method) visits the same states once each, with their candidates.
     fn check_layers(product: &crate::cell::Product) -> Result<(), String> {
         let m = StepModel::<u64>::new(product, &crate::planner::Criteria::default()).unwrap();
         let layers = support_closed_layers(&m, u64::MAX).unwrap();
@@ -395,6 +397,23 @@ mod tests {
             return Err(format!(
                 "{} states made, {} support-closed",
                 len,
+                closed.len()
+            ));
+        }
+        let mut walked = Vec::new();
+        let mut wrong_candidates = 0;
+        m.walk_subtree(0, |s, c| {
+            walked.push(s);
+            wrong_candidates += usize::from(c != m.candidates(s));
+            true
+        });
+        let walked_len = walked.len();
+        walked.sort_unstable();
+        walked.dedup();
+        if walked.len() != walked_len || walked != closed || wrong_candidates > 0 {
+            return Err(format!(
+                "the walk visited {walked_len} states ({} distinct, {wrong_candidates} with wrong candidates), {} support-closed",
+                walked.len(),
                 closed.len()
             ));
         }
