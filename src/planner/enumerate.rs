@@ -88,6 +88,19 @@ pub struct GraphStats {
     pub peak_bytes: u64,
 }
 
+/// `$method(&model, $limit)` on the step model of the narrowest state type that holds the
+/// product's components.
+macro_rules! by_width {
+    ($method:ident, $product:expr, $criteria:expr, $limit:expr) => {
+        match $product.len() {
+            0..=64 => $method(&StepModel::<u64>::new($product, $criteria)?, $limit),
+            65..=128 => $method(&StepModel::<Bits<2>>::new($product, $criteria)?, $limit),
+            129..=256 => $method(&StepModel::<Bits<4>>::new($product, $criteria)?, $limit),
+            _ => $method(&StepModel::<Bits<8>>::new($product, $criteria)?, $limit),
+        }
+    };
+}
+
 /// Count the states and edges of `product`'s graph under `criteria` (hard criteria remove
 /// edges; soft ones do not matter here).
 pub fn enumerate(
@@ -130,24 +143,7 @@ pub fn enumerate(
                 needs: "needs the basic rule only (these criteria remove steps); use bitmap or layers",
             });
         }
-        Method::Tree => match n {
-            0..=64 => tree(
-                &StepModel::<u64>::new(product, criteria)?,
-                options.max_states,
-            )?,
-            65..=128 => tree(
-                &StepModel::<Bits<2>>::new(product, criteria)?,
-                options.max_states,
-            )?,
-            129..=256 => tree(
-                &StepModel::<Bits<4>>::new(product, criteria)?,
-                options.max_states,
-            )?,
-            _ => tree(
-                &StepModel::<Bits<8>>::new(product, criteria)?,
-                options.max_states,
-            )?,
-        },
+        Method::Tree => by_width!(tree, product, criteria, options.max_states)?,
         Method::Bitmap if n <= 32 => bitmap(&StepModel::<u64>::new(product, criteria)?),
         Method::Bitmap => {
             return Err(PlanError::MethodUnsuited {
@@ -155,24 +151,7 @@ pub fn enumerate(
                 needs: "needs at most 32 components; use layers (or tree under the basic rule)",
             });
         }
-        _ => match n {
-            0..=64 => layers(
-                &StepModel::<u64>::new(product, criteria)?,
-                options.max_states,
-            )?,
-            65..=128 => layers(
-                &StepModel::<Bits<2>>::new(product, criteria)?,
-                options.max_states,
-            )?,
-            129..=256 => layers(
-                &StepModel::<Bits<4>>::new(product, criteria)?,
-                options.max_states,
-            )?,
-            _ => layers(
-                &StepModel::<Bits<8>>::new(product, criteria)?,
-                options.max_states,
-            )?,
-        },
+        _ => by_width!(layers, product, criteria, options.max_states)?,
     };
     Ok(GraphStats {
         product: product.name().to_string(),
