@@ -400,10 +400,11 @@ impl<'a, S: StateSet> Search<'a, S> {
         first_node: &[Option<u32>],
         beam_width: usize,
     ) {
-        let mut open: Vec<Item> = std::mem::take(&mut self.heap).into_sorted_vec();
-        open.reverse();
+        // Best first, popped only as far as needed (sorting the whole open list cost more
+        // than the search on an 85-part product).
+        let mut open = std::mem::take(&mut self.heap);
         let mut seen = done.to_vec();
-        for item in open {
+        while let Some(item) = open.pop() {
             let c1 = item.c1 as usize;
             if found.len() >= k {
                 break;

@@ -27,19 +27,32 @@ pub(crate) struct FastHasher(u64);
 
 impl Hasher for FastHasher {
     fn finish(&self) -> u64 {
-        // The low bits of a product depend only on the low bits of the key, and hash
-        // tables index by the low bits: without the rotation, states that differ only in
-        // their high components (a 64-part plate's upper half) all fell into one probe
-        // chain, and counting its graph ran for hours.
-        self.0.rotate_left(26)
+        // Hash tables index by the low bits, which the folded multiply (`write_u64`)
+        // makes depend on every bit of the key: with the low half of a product alone,
+        // states that differ only in their high components (a 64-part plate's upper
+        // half) all fell into one probe chain, and counting its graph ran for hours.
+        self.0
     }
     fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(u64::from(b));
+        // Slices of integers come here as their bytes (a wide state's words, a search
+        // node's availability counts): take them a word at a time, not a byte.
+        let mut words = bytes.chunks_exact(8);
+        for w in &mut words {
+            self.write_u64(u64::from_le_bytes(w.try_into().expect("eight bytes")));
+        }
+        let rest = words.remainder();
+        if !rest.is_empty() {
+            let mut w = [0u8; 8];
+            w[..rest.len()].copy_from_slice(rest);
+            self.write_u64(u64::from_le_bytes(w));
         }
     }
     fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+        // A folded multiply (both halves of the 128-bit product, xored: one `mul` on
+        // x86-64): the low half alone lets a word's top bits reach only the top bits,
+        // so a slice's words collided (byte 7 of one against byte 0 of the next).
+        let p = u128::from(self.0.rotate_left(5) ^ v) * 0x51_7c_c1_b7_27_22_0a_95;
+        self.0 = p as u64 ^ (p >> 64) as u64;
     }
     fn write_u32(&mut self, v: u32) {
         self.write_u64(u64::from(v));
@@ -358,8 +371,8 @@ mod tests {
     use super::*;
 
     /// Hash tables index by a hash's low bits, so keys that differ only in their high
-    /// bits (states of a plate's upper half) must still spread over the low bits: before
-    /// `finish` rotated the product, these thousand keys shared one bucket.
+    /// bits (states of a plate's upper half) must still spread over the low bits: with
+    /// the low half of the product alone, these thousand keys shared one bucket.
     #[test]
     fn keys_differing_only_in_high_bits_spread_over_the_low_bits() {
         let low: std::collections::HashSet<u64> = (0..1000u64)
@@ -368,6 +381,30 @@ mod tests {
                 h.write_u64(i << 40);
                 h.finish() & 0xffff
             })
+            .collect();
+        assert!(low.len() > 900, "{} distinct low parts", low.len());
+    }
+
+    /// Slices (a wide state's words, a search node's availability counts) are hashed a
+    /// word at a time: every byte still counts, the tail after the last full word too
+    /// and wide states differing only in their upper word spread over the low bits.
+    #[test]
+    fn slices_hash_by_words_with_every_byte_counted() {
+        use std::hash::{BuildHasher, BuildHasherDefault};
+        let build = BuildHasherDefault::<FastHasher>::default();
+        for len in 1..=20usize {
+            let mut seen = std::collections::HashSet::new();
+            for at in 0..len {
+                for v in 1..=255u8 {
+                    let mut bytes = vec![0u8; len];
+                    bytes[at] = v;
+                    seen.insert(build.hash_one(&bytes));
+                }
+            }
+            assert_eq!(seen.len(), 255 * len, "{len} bytes");
+        }
+        let low: std::collections::HashSet<u64> = (0..1000u64)
+            .map(|i| build.hash_one(crate::planner::bits::Bits::<2>([0, i << 40])) & 0xffff)
             .collect();
         assert!(low.len() > 900, "{} distinct low parts", low.len());
     }
