@@ -108,6 +108,34 @@ fn automatic_preparation_chooses_the_heuristic_for_wide_products() {
     assert_eq!((prep.mode.as_str(), prep.rows), ("sparse", 41));
 }
 
+/// Between those, a stratified sample of the state tree decides: stack-48 and block-40
+/// (their ground subsets fit, their states are billions) go to the heuristic without
+/// making the support-closed states up to the tables' cap first (that took 1.4 s and
+/// 1.3 s); stack-30 (2^20 states, the estimate within a quarter of that) gets its sparse
+/// tables. Products decided by size alone carry no estimate.
+#[test]
+fn a_sample_of_the_state_tree_decides_between_sparse_tables_and_the_heuristic() {
+    let criteria = Criteria::builtin("scenario-2").unwrap();
+    let prep = |name: &str| {
+        let p = name.parse::<ModelSpec>().unwrap().generate();
+        Planner::new(&p, &criteria).unwrap().preparation().clone()
+    };
+    for name in ["stack-48", "block-40"] {
+        let big = prep(name);
+        assert_eq!((big.mode.as_str(), big.rows), ("heuristic", 0), "{name}");
+        assert!(
+            big.estimated_states.is_some_and(|e| e > 1e8),
+            "{name}: {big:?}"
+        );
+    }
+    let stack = prep("stack-30");
+    assert_eq!((stack.mode.as_str(), stack.rows), ("sparse", 1 << 20));
+    let e = stack.estimated_states.expect("estimated");
+    assert!((e - 1048576.0).abs() < 262144.0, "{e}");
+    assert_eq!(prep("plane-48").estimated_states, None);
+    assert_eq!(prep("plane-12").estimated_states, None);
+}
+
 #[test]
 fn sparse_tables_for_stacks() {
     let p = "stack-24".parse::<ModelSpec>().unwrap().generate();

@@ -73,6 +73,11 @@ pub struct Preparation {
     pub peak_bytes: u64,
     /// Wall-clock seconds.
     pub seconds: f64,
+    /// The sampled estimate of the support-closed states, where one was made to decide
+    /// between sparse tables and the heuristic (products over 26 components whose
+    /// ground subsets fit the budget); past ten times the tables' cap it may stop early,
+    /// with a figure above that.
+    pub estimated_states: Option<f64>,
     /// The state type: `u64`, `Bits<2>`, `Bits<4>` or `Bits<8>`.
     pub state_type: &'static str,
 }
@@ -229,6 +234,13 @@ fn closure_count<S: StateSet>(m: &StepModel<S>) -> u64 {
         .sum()
 }
 
+/// Samples taken to estimate the support-closed states before making them.
+const ESTIMATE_PROBES: u32 = 4;
+/// How far beyond the sparse tables' cap the estimate must be to skip them: a wrong skip
+/// would give up exact tables, and the estimate, unbiased, has come within a quarter of
+/// the count on every model counted (`tables::tests`).
+const SURE_OVER: f64 = 10.0;
+
 fn prepare<S: StateSet>(
     m: StepModel<S>,
     options: &PlannerOptions,
@@ -240,6 +252,7 @@ fn prepare<S: StateSet>(
     let dense_fits = dense_bytes.is_some_and(|b| b <= options.memory_budget);
     let cap = options.memory_budget / per_sparse;
     let mut mode = options.mode;
+    let mut estimated_states = None;
     if mode == PrepMode::Auto {
         mode = if m.n <= 26 {
             let sparse_bytes = closure_count(&m) * per_sparse;
@@ -257,7 +270,16 @@ fn prepare<S: StateSet>(
             // enumerate the support-closed states only to find out
             PrepMode::Heuristic
         } else {
-            PrepMode::Sparse
+            // nor when a sample of the state tree puts them far beyond the cap (85-part
+            // quad_nested.mpd: 17 million states, 450 MB and 1.4 s were made before)
+            let enough = SURE_OVER * cap as f64;
+            let estimate = m.estimate_states(ESTIMATE_PROBES, 1, enough);
+            estimated_states = Some(estimate);
+            if estimate > enough {
+                PrepMode::Heuristic
+            } else {
+                PrepMode::Sparse
+            }
         };
     }
     let mut peak = 0;
@@ -293,6 +315,7 @@ fn prepare<S: StateSet>(
         bytes,
         peak_bytes: bytes + peak,
         seconds: start.elapsed().as_secs_f64(),
+        estimated_states,
         state_type: match S::CAPACITY {
             64 => "u64",
             128 => "Bits<2>",

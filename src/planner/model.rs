@@ -309,6 +309,57 @@ impl<S: StateSet> StepModel<S> {
         true
     }
 
+    /// An estimate of the number of support-closed states by Chen's heuristic sampling
+    /// of the tree of canonical parents: level by level, the states are grouped into
+    /// strata by their numbers of children and of candidates, one random state stands
+    /// for each stratum, weighted by the states it stands for, and only those are
+    /// expanded; the weights summed over all levels estimate the tree's size without
+    /// bias (Knuth's single random path is the case of one stratum per level, and
+    /// misses by a factor of 25 on block-30's lopsided tree). The mean of `probes`
+    /// samples, seeded, so the same model gives the same figure; each costs about a
+    /// level's strata times `n` candidate tests per level — milliseconds, where making
+    /// the states up to a memory budget's cap takes seconds. Sampling stops once the
+    /// mean is sure to pass `enough` (the sums only grow), with a figure above it.
+    pub fn estimate_states(&self, probes: u32, seed: u64, enough: f64) -> f64 {
+        use rand::{RngExt, SeedableRng};
+        use std::collections::BTreeMap;
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
+        let stratum = |s: S| {
+            let candidates = self.candidates(s);
+            let steps = self.canonical_steps(s, candidates);
+            ((steps.count(), candidates.count()), steps)
+        };
+        let probes = probes.max(1);
+        let sure = enough * f64::from(probes);
+        let mut sum = 0.0;
+        for _ in 0..probes {
+            let (key, steps) = stratum(S::empty());
+            let mut level = BTreeMap::from([(key, (S::empty(), steps, 1.0f64))]);
+            let mut total = 1.0;
+            while !level.is_empty() {
+                let mut next: BTreeMap<(u32, u32), (S, S, f64)> = BTreeMap::new();
+                for (s, steps, weight) in level.into_values() {
+                    steps.for_each(|c| {
+                        let t = s.with(c);
+                        let (key, t_steps) = stratum(t);
+                        let entry = next.entry(key).or_insert((t, t_steps, 0.0));
+                        entry.2 += weight;
+                        if rng.random::<f64>() * entry.2 < weight {
+                            (entry.0, entry.1) = (t, t_steps);
+                        }
+                    });
+                }
+                total += next.values().map(|e| e.2).sum::<f64>();
+                if sum + total > sure {
+                    return (sum + total) / f64::from(probes);
+                }
+                level = next;
+            }
+            sum += total;
+        }
+        sum / f64::from(probes)
+    }
+
     /// Whether every placed component has its bottom neighbours placed.
     pub fn support_closed(&self, s: S) -> bool {
         self.supported

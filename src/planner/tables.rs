@@ -409,6 +409,43 @@ mod tests {
         assert!(low.len() > 900, "{} distinct low parts", low.len());
     }
 
+    /// The estimate of the support-closed states (`StepModel::estimate_states`, Chen's
+    /// stratified sampling of the canonical tree; the sparse preparation's early way out)
+    /// is near the count where the count is known (10 to 14 million states; Knuth's
+    /// single random paths missed block-30 by a factor of 25), the same for the same
+    /// seed, stops once it is sure to pass what is enough, and puts products whose states
+    /// are astronomically many far beyond any memory budget's cap.
+    #[test]
+    fn the_estimate_of_the_states_is_near_their_count() {
+        let basic = crate::planner::Criteria::default();
+        let model = |name: &str| {
+            let product = name.parse::<crate::cell::ModelSpec>().unwrap().generate();
+            let m = StepModel::<crate::planner::bits::Bits<2>>::new(&product, &basic).unwrap();
+            (product, m)
+        };
+        for name in [
+            "plane-12", "slab-16", "block-20", "stack-24", "block-30", "tower-9",
+        ] {
+            let (product, m) = model(name);
+            let count = crate::planner::enumerate(&product, &basic, &Default::default())
+                .unwrap()
+                .states as f64;
+            let e = m.estimate_states(10, 1, f64::INFINITY);
+            assert!(
+                e > 0.75 * count && e < 1.25 * count,
+                "{name}: {count} states, estimate {e}"
+            );
+            assert_eq!(m.estimate_states(10, 1, f64::INFINITY), e, "{name}: seeded");
+            let enough = count / 100.0;
+            assert!(m.estimate_states(10, 1, enough) > enough, "{name}");
+        }
+        for name in ["block-64", "slab-64"] {
+            let (_, m) = model(name);
+            let e = m.estimate_states(10, 1, 1e15);
+            assert!(e > 1e15, "{name}: estimate {e}");
+        }
+    }
+
     /// Checks that the canonical layers of `product` hold every support-closed state
     /// exactly once (the subsets that pass `support_closed`, tested one by one), each in
     /// the layer of its size, that the cap stops the enumeration at the count, and that
