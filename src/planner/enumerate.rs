@@ -114,13 +114,10 @@ pub fn enumerate(
             // At least 2^ground of the 2^n subsets are states: the closure test of every
             // subset (a few ns each) wins where that is an eighth or more, the tree walk
             // (tens of ns per state) elsewhere — 4 s against 0.05 s on stack-30.
-            let ground = StepModel::<Bits<8>>::new(product, criteria)
-                .map_or(0, |m| m.ground_count() as usize);
-            if n <= 30 && ground + 3 >= n {
-                Method::Closure
-            } else {
-                Method::Tree
-            }
+            let dense = n <= 30
+                && StepModel::<u64>::new(product, criteria)
+                    .is_ok_and(|m| m.ground_count() as usize + 3 >= n);
+            if dense { Method::Closure } else { Method::Tree }
         }
         Method::Auto if n <= 30 => Method::Bitmap,
         Method::Auto => Method::Layers,
