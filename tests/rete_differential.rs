@@ -303,6 +303,8 @@ struct Harness {
     /// Every match name the RETE has given.
     named: BTreeSet<MatchId>,
     names: usize,
+    /// The most changes one call reported.
+    largest_call: usize,
 }
 
 impl Harness {
@@ -317,6 +319,7 @@ impl Harness {
             implied: BTreeMap::new(),
             named: BTreeSet::new(),
             names: 0,
+            largest_call: 0,
         }
     }
 
@@ -379,6 +382,7 @@ impl Harness {
         let (mut a, mut b) = (Vec::new(), Vec::new());
         self.rete.take_changes(&mut a);
         self.naive.take_changes(&mut b);
+        self.largest_call = self.largest_call.max(a.len());
         prop_assert_eq!(content(&a), content(&b), "changes differ");
         for c in &a {
             match c {
@@ -474,6 +478,51 @@ proptest! {
         prop_assert_eq!(h.rete.stats().tokens, 0, "tokens left after draining");
         prop_assert_eq!(h.rete.stats().alpha_memories, 0, "alpha memories left after excising all");
     }
+}
+
+/// A call that completes or takes back many matches at once (a rule added over a full
+/// working memory, a WME that 27 matches share) reports them in the brute-force matcher's
+/// order: past 24 changes the RETE sorts them on keys, by the token positions that
+/// differ, three at a time; four cross-product patterns make 81 tokens whose first three
+/// positions tie in threes, so the second round of keys decides.
+#[test]
+fn calls_with_many_changes_keep_the_canonical_order() {
+    let any = |attr: usize| {
+        C::Pos(P {
+            id: vec![],
+            attr: vec![T::Const(attr)],
+            value: vec![],
+            acceptable: false,
+        })
+    };
+    let mut h = Harness::new();
+    // Three WMEs per attribute a, b, c, added in an order unlike their timetags' sort.
+    for (i, v) in [(4, 2), (0, 7), (2, 5)] {
+        for a in [2, 0, 1] {
+            h.step(&Op::Add(i, a, v, false)).expect("same changes");
+        }
+    }
+    h.step(&Op::AddRule(vec![any(0), any(1), any(2), any(0)]))
+        .expect("same changes");
+    assert_eq!(h.largest_call, 81, "the rule's matches came in one call");
+    h.step(&Op::AddRule(vec![any(1), any(0), any(1)]))
+        .expect("same changes");
+    // A ^b WME: a third of the first rule's matches and 15 of the second's go.
+    let b = h
+        .live
+        .iter()
+        .position(|w| h.wm.wme(*w).attr == h.u.attrs[1])
+        .expect("a ^b WME");
+    h.step(&Op::Remove(b)).expect("same changes");
+    // And a WME joining many at once, then the drain.
+    h.step(&Op::Add(5, 1, 1, false)).expect("same changes");
+    while !h.live.is_empty() {
+        h.step(&Op::Remove(h.live.len() - 1)).expect("same changes");
+    }
+    while !h.rules.is_empty() {
+        h.step(&Op::Excise(0)).expect("same changes");
+    }
+    assert_eq!(h.rete.stats().tokens, 0, "tokens left after draining");
 }
 
 /// One phase of working-memory changes as the kernel makes it: additions, then removals

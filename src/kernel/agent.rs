@@ -361,6 +361,8 @@ pub struct Agent {
     learn_scratch: Vec<PrefId>,
     /// The records `release_record` frees in turn (storage kept).
     pub(super) release_scratch: Vec<u64>,
+    /// The backtrace's sets (`results::grounds`; storage kept).
+    pub(super) ground_scratch: super::results::GroundScratch,
     /// Marks reused by each decision of a slot with several values: the values wanted,
     /// the values its WMEs already have.
     pub(super) slot_marks: (super::prefs::Marks, super::prefs::Marks),
@@ -382,6 +384,8 @@ pub struct Agent {
     /// The buffers' spare storage: `flush_wm` swaps a round's buffers out for these and
     /// gives them back empty, so a run does not allocate two buffers per round.
     spare_buffers: (Vec<WmeId>, Vec<WmeId>),
+    /// Scratch lists of `decide_slot_values` (values wanted; WMEs gone).
+    slot_scratch: (Vec<(Symbol, PrefId)>, Vec<WmeId>),
     /// Scratch lists of `sync_acceptable_wmes` (values wanted; WMEs gone or made).
     sync_scratch: (Vec<Symbol>, Vec<(Symbol, WmeId)>),
     /// The bindings of the instantiation being fired (kept for the next firing).
@@ -474,6 +478,7 @@ impl Agent {
             reject_scratch: Vec::new(),
             learn_scratch: Vec::new(),
             release_scratch: Vec::new(),
+            ground_scratch: Default::default(),
             slot_marks: Default::default(),
             prefs: Vec::new(),
             free_prefs: Vec::new(),
@@ -486,6 +491,7 @@ impl Agent {
             add_buffer: Vec::new(),
             remove_buffer: Vec::new(),
             spare_buffers: Default::default(),
+            slot_scratch: Default::default(),
             sync_scratch: Default::default(),
             bind_scratch: Vec::new(),
             call_args: Vec::new(),
@@ -1780,50 +1786,7 @@ impl Agent {
             if self.decide_single_value_slot(s) {
                 continue;
             }
-            let wanted: Vec<(Symbol, PrefId)> = non_context_values(&self.slots[s], &self.prefs)
-                .iter()
-                .map(|p| (self.pref(*p).value, *p))
-                .collect();
-            let (mut wanted_set, mut have) = std::mem::take(&mut self.slot_marks);
-            wanted_set.clear();
-            have.clear();
-            for (v, _) in &wanted {
-                wanted_set.insert(*v);
-            }
-            let existing = std::mem::take(&mut self.slots[s].wmes);
-            let mut kept = SlotWmes::with_capacity(existing.len().max(wanted.len()));
-            let mut gone = Vec::new();
-            for (v, w) in existing {
-                if wanted_set.contains(v) {
-                    kept.push((v, w));
-                    have.insert(v);
-                } else {
-                    gone.push(w);
-                }
-            }
-            for w in gone {
-                self.gds_check_removal(w);
-                self.wm_remove(w);
-            }
-            let (id, attr) = (self.slots[s].id, self.slots[s].attr);
-            let mut added = SlotWmes::new();
-            for (v, cand) in wanted {
-                if !have.contains(v) {
-                    let w = self.wm_add(id, attr, v, false);
-                    added.push((v, w));
-                    // An o-supported WME made in a substate: its goal dependency set.
-                    self.gds_for_new_wme(s, cand);
-                }
-            }
-            self.slot_marks = (wanted_set, have);
-            // New values go in front, the newest first, as Soar's slot lists are.
-            if added.is_empty() {
-                self.slots[s].wmes = kept;
-            } else {
-                added.reverse();
-                added.extend(kept);
-                self.slots[s].wmes = added;
-            }
+            self.decide_slot_values(s);
         }
         for &s in &changed {
             self.release_slot_if_empty(s);
@@ -1833,6 +1796,56 @@ impl Agent {
             changed.clear();
             self.changed_slots = changed;
         }
+    }
+
+    /// The general decision of non-context slot `s`: a WME for each acceptable,
+    /// unrejected value (new ones in front, the newest first, as Soar's slot lists are),
+    /// none for the others. The lists are scratch storage kept between calls.
+    fn decide_slot_values(&mut self, s: usize) {
+        let (mut wanted, mut gone) = std::mem::take(&mut self.slot_scratch);
+        wanted.clear();
+        gone.clear();
+        wanted.extend(
+            non_context_values(&self.slots[s], &self.prefs)
+                .iter()
+                .map(|p| (self.pref(*p).value, *p)),
+        );
+        let (mut wanted_set, mut have) = std::mem::take(&mut self.slot_marks);
+        wanted_set.clear();
+        have.clear();
+        for (v, _) in &wanted {
+            wanted_set.insert(*v);
+        }
+        self.slots[s].wmes.retain(|(v, w)| {
+            let keep = wanted_set.contains(*v);
+            if keep {
+                have.insert(*v);
+            } else {
+                gone.push(*w);
+            }
+            keep
+        });
+        for &w in &gone {
+            self.gds_check_removal(w);
+            self.wm_remove(w);
+        }
+        let (id, attr) = (self.slots[s].id, self.slots[s].attr);
+        let mut added = SlotWmes::new();
+        for &(v, cand) in &wanted {
+            if !have.contains(v) {
+                let w = self.wm_add(id, attr, v, false);
+                added.push((v, w));
+                // An o-supported WME made in a substate: its goal dependency set.
+                self.gds_for_new_wme(s, cand);
+            }
+        }
+        self.slot_marks = (wanted_set, have);
+        if !added.is_empty() {
+            added.reverse();
+            let wmes = &mut self.slots[s].wmes;
+            wmes.insert_many(0, added);
+        }
+        self.slot_scratch = (wanted, gone);
     }
 
     /// A large non-context slot (a state's thousand `^count` values) whose changes since

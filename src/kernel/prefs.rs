@@ -458,9 +458,11 @@ impl LevelPrefs {
     }
 
     fn compact(&mut self, live: impl Fn(PrefId) -> bool) {
+        // The dead entries go first: they are most of the list (a substate's preferences
+        // come and go while it lives), and what is left to sort is the live few.
+        self.list.retain(|p| live(*p));
         self.list.sort_unstable_by_key(|p| p.0);
         self.list.dedup();
-        self.list.retain(|p| live(*p));
     }
 }
 

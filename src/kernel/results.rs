@@ -350,11 +350,21 @@ impl Agent {
 
     /// Backtrace from the results' instantiations to the grounds: WMEs whose identifier
     /// is at or above `goal_level` (Soar's `perform_dependency_analysis`, without learning).
-    fn grounds(&self, origins: &[u64], goal_level: u32) -> (Vec<Cond>, Vec<u64>) {
+    fn grounds(
+        &self,
+        origins: &[u64],
+        goal_level: u32,
+        scratch: &mut GroundScratch,
+    ) -> (Vec<Cond>, Vec<u64>) {
         let mut grounds: Vec<Cond> = Vec::new();
-        let mut seen_tt = crate::rete::store::FxSet::default();
-        let mut seen_rec = crate::rete::store::FxSet::default();
-        let mut locals: Vec<Cond> = Vec::new();
+        let GroundScratch {
+            timetags: seen_tt,
+            records: seen_rec,
+            locals,
+        } = scratch;
+        seen_tt.clear();
+        seen_rec.clear();
+        locals.clear();
         let through = |k: u64,
                        locals: &mut Vec<Cond>,
                        grounds: &mut Vec<Cond>,
@@ -378,11 +388,11 @@ impl Agent {
             }
         };
         for &k in origins {
-            through(k, &mut locals, &mut grounds, &mut seen_tt, &mut seen_rec);
+            through(k, locals, &mut grounds, seen_tt, seen_rec);
         }
         while let Some(c) = locals.pop() {
             if let Some(t) = c.trace {
-                through(t, &mut locals, &mut grounds, &mut seen_tt, &mut seen_rec);
+                through(t, locals, &mut grounds, seen_tt, seen_rec);
                 continue;
             }
             // An `^item` of an impasse stands on the superstate's acceptable preference.
@@ -408,7 +418,7 @@ impl Agent {
                 }
             }
         }
-        let mut visited: Vec<u64> = seen_rec.into_iter().collect();
+        let mut visited: Vec<u64> = seen_rec.iter().copied().collect();
         visited.sort_unstable();
         (grounds, visited)
     }
@@ -428,7 +438,9 @@ impl Agent {
                 origins.push(o);
             }
         }
-        let (grounds, visited) = self.grounds(&origins, level - 1);
+        let mut scratch = std::mem::take(&mut self.ground_scratch);
+        let (grounds, visited) = self.grounds(&origins, level - 1, &mut scratch);
+        self.ground_scratch = scratch;
         if grounds.is_empty() {
             return None;
         }
@@ -614,6 +626,18 @@ impl Agent {
             }
         }
     }
+}
+
+/// The backtrace's working sets, kept between results (a substate agent returns results
+/// every few decisions, and the sets would otherwise be grown afresh each time).
+#[derive(Default)]
+pub(super) struct GroundScratch {
+    /// Timetags of the grounds found.
+    timetags: crate::rete::store::FxSet<u64>,
+    /// Records passed through.
+    records: crate::rete::store::FxSet<u64>,
+    /// Local conditions still to trace.
+    locals: Vec<Cond>,
 }
 
 enum Work {

@@ -115,6 +115,8 @@ pub struct Rete {
     scratch_succ: Vec<u32>,
     /// The walk over a doomed WME's tokens ([`Matcher::will_remove`]).
     scratch_tokens: Vec<u32>,
+    /// A long call's changes while they are put in order (see `pnode::sort_by_token`).
+    pub(crate) scratch_order: (Vec<(u128, u32)>, Vec<MatchChange>),
 }
 
 /// See [`Rete::set_hash_threshold`].
@@ -155,6 +157,7 @@ impl Rete {
             scratch_amems: Vec::new(),
             scratch_succ: Vec::new(),
             scratch_tokens: Vec::new(),
+            scratch_order: (Vec::new(), Vec::new()),
         }
     }
 

@@ -75,7 +75,11 @@ impl Rete {
             let first = kind(&seg[0]);
             if seg.iter().all(|c| kind(c) == first) {
                 // One kind only (the common case): no token can occur twice.
-                seg.sort_unstable_by(by_token);
+                if seg.len() > KEYED_FROM {
+                    self.sort_by_token(mark);
+                } else {
+                    seg.sort_unstable_by(by_token);
+                }
             } else {
                 seg.sort_unstable_by(|a, b| by_token(a, b).then(kind(a).cmp(&kind(b))));
                 // Cancel: the net effect per token is one assert, one retract or nothing.
@@ -123,6 +127,92 @@ impl Rete {
         }
         self.mark = self.changes.len();
         self.call_asserts.clear();
+    }
+}
+
+/// Above this many changes in one call, [`Rete::sort_by_token`] orders them.
+const KEYED_FROM: usize = 24;
+
+impl Rete {
+    /// Sort the changes from `mark` on by [`by_token`], as `sort_unstable_by(by_token)`
+    /// would, but on keys: a call that completes hundreds of matches (Miss Manners'
+    /// proposals when the context changes) made comparisons that chased two tokens'
+    /// boxes and compared their equal leading WMEs each time. A position where every
+    /// token has the same WME (the state's, say) cannot decide an order, so the keys are
+    /// the rule and the WMEs at the positions that differ, three at a time: changes whose
+    /// keys tie are ordered by the next three. Tokens of one rule have one length, and
+    /// positions past a token's end count as 0.
+    fn sort_by_token(&mut self, mark: usize) {
+        let seg = &self.changes[mark..];
+        let first = &token_of(&seg[0]).wmes;
+        let longest = seg
+            .iter()
+            .map(|c| token_of(c).wmes.len())
+            .max()
+            .unwrap_or(0);
+        let wme_at = |c: &MatchChange, p: usize| token_of(c).wmes.get(p).map_or(0, |w| w.0);
+        let varying: Vec<usize> = (0..longest)
+            .filter(|&p| {
+                let w = first.get(p).map_or(0, |w| w.0);
+                seg.iter().any(|c| wme_at(c, p) != w)
+            })
+            .collect();
+        let (mut keys, mut moved) = std::mem::take(&mut self.scratch_order);
+        keys.clear();
+        moved.clear();
+        keys.extend((0..seg.len() as u32).map(|i| (0, i)));
+        order_by_positions(&mut keys, seg, &varying, true);
+        moved.extend(self.changes.drain(mark..));
+        for &(_, i) in &keys {
+            let c = std::mem::replace(&mut moved[i as usize], placeholder());
+            self.changes.push(c);
+        }
+        moved.clear();
+        self.scratch_order = (keys, moved);
+    }
+}
+
+/// Sort `keys` (change indices into `seg`) by the rule (when `rule`) and the WMEs at
+/// `positions`, three positions per pass; runs that tie go on to the next three.
+fn order_by_positions(
+    keys: &mut [(u128, u32)],
+    seg: &[MatchChange],
+    positions: &[usize],
+    rule: bool,
+) {
+    let (now, rest) = positions.split_at(positions.len().min(3));
+    for k in keys.iter_mut() {
+        let c = &seg[k.1 as usize];
+        let t = &token_of(c).wmes;
+        let mut key = if rule { u128::from(rule_of(c).0) } else { 0 };
+        for &p in now {
+            key = key << 32 | u128::from(t.get(p).map_or(0, |w| w.0));
+        }
+        k.0 = key;
+    }
+    keys.sort_unstable_by_key(|k| k.0);
+    if rest.is_empty() {
+        return;
+    }
+    let mut i = 0;
+    while i < keys.len() {
+        let mut j = i + 1;
+        while j < keys.len() && keys[j].0 == keys[i].0 {
+            j += 1;
+        }
+        if j - i > 1 {
+            order_by_positions(&mut keys[i..j], seg, rest, false);
+        }
+        i = j;
+    }
+}
+
+/// What a moved-out change leaves behind (an empty token allocates nothing).
+fn placeholder() -> MatchChange {
+    MatchChange::Retract {
+        rule: RuleId(0),
+        token: Token { wmes: Box::new([]) },
+        id: MatchId(0),
     }
 }
 
