@@ -11,6 +11,28 @@ fn cognicell() -> Command {
 
 const COUNT: &str = "examples/agents/count.soar";
 
+/// Rule files `a.soar`, `b.soar`, `c.soar` with these texts in a fresh directory (removed
+/// by the caller).
+fn scratch_files(tag: &str, texts: [&str; 3]) -> (std::path::PathBuf, [std::path::PathBuf; 3]) {
+    let dir = std::env::temp_dir().join(format!("cognicell-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let paths = ["a", "b", "c"].map(|n| dir.join(format!("{n}.soar")));
+    for (p, t) in paths.iter().zip(texts) {
+        std::fs::write(p, t).unwrap();
+    }
+    (dir, paths)
+}
+
+/// `cognicell run --decisions 5 FILES` or `cognicell check FILES`.
+fn run(cmd: &str, files: &[&std::path::Path]) -> std::process::Output {
+    let mut command = cognicell();
+    command.arg(cmd);
+    if cmd == "run" {
+        command.args(["--decisions", "5"]);
+    }
+    command.args(files).output().unwrap()
+}
+
 #[test]
 fn a_halting_agent_exits_0_with_soars_stats_block() {
     cognicell()
@@ -120,26 +142,14 @@ fn a_production_with_too_many_variables_exits_2() {
 /// warning about the same line.
 #[test]
 fn excise_sees_earlier_files_and_reports_an_unknown_name_once() {
-    let dir = std::env::temp_dir().join(format!("cognicell-excise-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let a = dir.join("a.soar");
-    let b = dir.join("b.soar");
-    let c = dir.join("c.soar");
-    std::fs::write(
-        &a,
-        "sp {a (state <s> ^superstate nil) --> (<s> ^x 1)}\nsp {halt (state <s> ^superstate nil) --> (halt)}\n",
-    )
-    .unwrap();
-    std::fs::write(&b, "excise a\n").unwrap();
-    std::fs::write(&c, "excise nosuch\n").unwrap();
-    let run = |cmd: &str, files: &[&std::path::Path]| {
-        let mut command = cognicell();
-        command.arg(cmd);
-        if cmd == "run" {
-            command.args(["--decisions", "5"]);
-        }
-        command.args(files).output().unwrap()
-    };
+    let (dir, [a, b, c]) = scratch_files(
+        "excise",
+        [
+            "sp {a (state <s> ^superstate nil) --> (<s> ^x 1)}\nsp {halt (state <s> ^superstate nil) --> (halt)}\n",
+            "excise a\n",
+            "excise nosuch\n",
+        ],
+    );
     for cmd in ["run", "check"] {
         let out = run(cmd, &[&a, &b]);
         let err = String::from_utf8_lossy(&out.stderr);
@@ -158,6 +168,45 @@ fn excise_sees_earlier_files_and_reports_an_unknown_name_once() {
             !err.contains("⚠") && !err.contains("warning"),
             "{cmd}: {err}"
         );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A production that a later top-level file defines again replaces the earlier one, as in
+/// Soar, and both `run` and `check` say so (the lang check alone sees one file at a time);
+/// a file that excises the name first, or that defines it twice itself, gets no second
+/// warning for the same definition.
+#[test]
+fn a_later_file_that_replaces_a_production_is_warned_of() {
+    let (dir, [a, b, c]) = scratch_files(
+        "redefine",
+        [
+            "sp {halt (state <s> ^superstate nil ^x 2) --> (halt)}\nsp {a (state <s> ^superstate nil) --> (<s> ^x 1)}\n",
+            // Replaces `a`; its second definition is the lang check's within-file warning.
+            "sp {a (state <s> ^superstate nil) --> (<s> ^x 2)}\nsp {a (state <s> ^superstate nil) --> (<s> ^x 2)}\n",
+            "excise a\nsp {a (state <s> ^superstate nil) --> (<s> ^x 2)}\n",
+        ],
+    );
+    for cmd in ["run", "check"] {
+        let out = run(cmd, &[&a, &b]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{cmd}: {err}");
+        assert_eq!(err.matches("is defined again").count(), 2, "{cmd}: {err}");
+        assert!(
+            err.contains("replaces the one loaded from") && err.contains("a.soar:2"),
+            "{cmd}: {err}"
+        );
+        assert!(err.contains("replaces the one at line 1"), "{cmd}: {err}");
+        if cmd == "run" {
+            // The replacement is what runs: `^x 2` makes `halt` fire.
+            let stdout = String::from_utf8_lossy(&out.stdout);
+            assert!(stdout.contains("stopped: halted"), "{stdout}");
+        }
+
+        let out = run(cmd, &[&a, &c]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{cmd}: {err}");
+        assert!(!err.contains("defined again"), "{cmd}: {err}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

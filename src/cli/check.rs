@@ -47,12 +47,21 @@ pub fn check_files(args: &CheckArgs, color: bool) -> (String, Summary) {
     // One scratch agent for all the files, as `run` loads them (a later file may excise
     // or redefine a production of an earlier one).
     let mut agent = crate::kernel::Agent::new(0);
+    // Where each loaded production was defined, to warn when a later file replaces it.
+    let mut places: std::collections::HashMap<String, String> = Default::default();
     for path in &args.files {
         let mut loaded = load::load_file(path, &options);
         let more = check::check(&loaded);
         loaded.diagnostics.extend(more);
+        let replaced = check::redefinitions(&loaded, |name| {
+            agent.production(name).and(places.get(name).cloned())
+        });
+        loaded.diagnostics.extend(replaced);
         if !loaded.diagnostics.iter().any(|d| d.is_error()) {
             let (_, refused) = agent.load(&loaded);
+            if refused.is_empty() {
+                places.extend(check::definition_places(&loaded));
+            }
             loaded.diagnostics.extend(refused);
         }
         loaded.diagnostics.sort_by_key(|d| (d.file, d.span.start));

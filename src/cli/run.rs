@@ -65,10 +65,15 @@ pub fn run(args: &RunArgs) -> ExitCode {
     let options = load::LoadOptions {
         lenient: args.lenient,
     };
+    // Where each loaded production was defined, to warn when a later file replaces it.
+    let mut places: std::collections::HashMap<String, String> = Default::default();
     for f in &args.files {
         let loaded = load::load_file(f, &options);
         let mut diags = loaded.diagnostics.clone();
         diags.extend(crate::lang::check::check(&loaded));
+        diags.extend(crate::lang::check::redefinitions(&loaded, |name| {
+            agent.production(name).and(places.get(name).cloned())
+        }));
         let errors = diags.iter().any(|d| d.is_error());
         for d in &diags {
             eprintln!("{}", d.render(&loaded.sources, color));
@@ -83,6 +88,7 @@ pub fn run(args: &RunArgs) -> ExitCode {
         if !problems.is_empty() {
             return ExitCode::from(2);
         }
+        places.extend(crate::lang::check::definition_places(&loaded));
         for e in sum.echoed {
             println!("{e}");
         }

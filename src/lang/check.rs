@@ -48,18 +48,7 @@ pub fn check(loaded: &Loaded) -> Vec<Diagnostic> {
                     } else {
                         format!("{}:{line}", loaded.sources.path(f0).display())
                     };
-                    out.push(
-                        Diagnostic::warning(
-                            "lang::duplicate-production",
-                            p.name_span,
-                            format!("production `{}` is defined again", p.name),
-                        )
-                        .with_label("redefined here")
-                        .with_help(format!(
-                            "this definition replaces the one at {place}, as in Soar; rename one of them if both are meant"
-                        ))
-                        .in_file(*file),
-                    );
+                    out.push(replaced(p, *file, &format!("the one at {place}")));
                 }
             }
             // An excised production may be defined again without a warning. Whether the
@@ -80,6 +69,70 @@ pub fn check(loaded: &Loaded) -> Vec<Diagnostic> {
         }
     }
     out
+}
+
+/// Warn of each production of `loaded` that replaces one an earlier load put in the
+/// agent: `earlier(name)` says where that one was defined ("path:line") while it is still
+/// loaded. Within one load [`check`] warns of a second definition; this covers the first
+/// definition of a name that earlier top-level files (`run a.soar b.soar`) loaded, unless
+/// this load excises the name before defining it again.
+pub fn redefinitions(loaded: &Loaded, earlier: impl Fn(&str) -> Option<String>) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let mut seen: HashSet<&str> = HashSet::new();
+    let mut excised_all = false;
+    for item in &loaded.items {
+        match item {
+            LoadedItem::Production {
+                production: p,
+                file,
+            } => {
+                if !seen.insert(&p.name) || excised_all {
+                    continue;
+                }
+                if let Some(place) = earlier(&p.name) {
+                    out.push(replaced(p, *file, &format!("the one loaded from {place}")));
+                }
+            }
+            LoadedItem::Directive {
+                directive: Directive::Excise(target),
+                ..
+            } => match target {
+                ExciseTarget::Names(names) => seen.extend(names.iter().map(String::as_str)),
+                _ => excised_all = true,
+            },
+            LoadedItem::Directive { .. } => {}
+        }
+    }
+    out
+}
+
+/// The warning that definition `p` replaces `what` (an earlier definition of its name).
+fn replaced(p: &Production, file: FileId, what: &str) -> Diagnostic {
+    Diagnostic::warning(
+        "lang::duplicate-production",
+        p.name_span,
+        format!("production `{}` is defined again", p.name),
+    )
+    .with_label("redefined here")
+    .with_help(format!(
+        "this definition replaces {what}, as in Soar; rename one of them if both are meant"
+    ))
+    .in_file(file)
+}
+
+/// Where each production of `loaded` is defined ("path:line", the last definition of a
+/// name), for [`redefinitions`] in the loads that follow.
+pub fn definition_places(loaded: &Loaded) -> Vec<(String, String)> {
+    loaded
+        .productions()
+        .map(|(p, file)| {
+            let (line, _) = loaded.sources.line_col(file, p.name_span.start);
+            (
+                p.name.clone(),
+                format!("{}:{line}", loaded.sources.path(file).display()),
+            )
+        })
+        .collect()
 }
 
 /// Check one production; diagnostics point into `file`.
