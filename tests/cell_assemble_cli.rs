@@ -308,3 +308,57 @@ fn rules_failing_the_checks_exit_2_with_file_line_and_column() {
     assert!(err.contains("tests a state"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// A user's rule files get the warnings `check` would give, on stderr, and the run goes
+/// on: a file that defines a production of an earlier level's file again (the later one
+/// replaces it, as in Soar) and a production defined twice in one file.
+#[test]
+fn warnings_of_a_users_rule_files_are_printed_and_the_run_goes_on() {
+    let dir = std::env::temp_dir().join(format!("cognicell-warn-levels-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rules = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("rules");
+    let basic = std::fs::read_to_string(rules.join("basic.soar")).unwrap();
+    std::fs::write(dir.join("basic.soar"), &basic).unwrap();
+    // The first production of basic.soar, word for word, and one defined twice.
+    let start = basic.find("sp {cell*propose*build").unwrap();
+    let end = start + basic[start..].find("}\n").unwrap() + 2;
+    let twice = "sp {extra*mark (state <s> ^superstate nil) --> (<s> ^extra yes)}\n";
+    std::fs::write(
+        dir.join("extra.soar"),
+        format!("{}{twice}{twice}", &basic[start..end]),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("levels.toml"),
+        "[[level]]\nname = \"basic\"\nfiles = [\"basic.soar\"]\nabout = \"x\"\n\n[[level]]\nname = \"extra\"\nfiles = [\"extra.soar\"]\nabout = \"y\"\n",
+    )
+    .unwrap();
+    let out = cli()
+        .args([
+            "assemble",
+            "--model",
+            "plane-4",
+            "--levels",
+            "basic,extra",
+            "--rules",
+        ])
+        .arg(dir.join("levels.toml"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(stdout.contains("complete: yes"), "{stdout}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    assert!(
+        lines[0]
+            .contains("extra.soar:1:5: warning: production `cell*propose*build` is defined again"),
+        "{err}"
+    );
+    assert!(
+        lines[1].contains("extra.soar:11:5: warning: production `extra*mark` is defined again"),
+        "{err}"
+    );
+}

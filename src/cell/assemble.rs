@@ -183,6 +183,50 @@ pub fn load_levels(
     Ok(())
 }
 
+/// The warnings of the rule files an assembly under `opts` loads, one line each
+/// (`file:line:col: message`), in load order: Soar's pre-load checks' warnings per file
+/// and, across files, a production that a later file replaces. [`load_levels`] refuses
+/// on errors and says nothing of warnings; the CLI prints these for a user's `--rules`.
+pub fn rule_warnings(
+    levels: &Levels,
+    opts: &AssembleOptions,
+) -> Result<Vec<String>, AssembleError> {
+    use crate::lang::check;
+    let (names, _) = planner_levels(levels, opts)?;
+    let mut out = Vec::new();
+    // Where each production loaded so far was defined (an excise forgets it).
+    let mut places: std::collections::HashMap<String, String> = Default::default();
+    for (file, text) in levels.sources(&names)? {
+        let loaded = crate::lang::load::load_str(&file, &text, &Default::default());
+        let mut diags = check::check(&loaded);
+        diags.extend(check::redefinitions(&loaded, |n| places.get(n).cloned()));
+        diags.sort_by_key(|d| (d.file, d.span.start));
+        for d in diags.iter().filter(|d| !d.is_error()) {
+            let (l, c) = loaded.sources.line_col(d.file, d.span.start);
+            let path = loaded.sources.path(d.file).display();
+            out.push(format!("{path}:{l}:{c}: warning: {}", d.message));
+        }
+        for item in &loaded.items {
+            if let crate::lang::load::LoadedItem::Directive {
+                directive: crate::lang::directive::Directive::Excise(target),
+                ..
+            } = item
+            {
+                match target {
+                    crate::lang::directive::ExciseTarget::Names(names) => {
+                        for n in names {
+                            places.remove(n);
+                        }
+                    }
+                    _ => places.clear(),
+                }
+            }
+        }
+        places.extend(check::definition_places(&loaded));
+    }
+    Ok(out)
+}
+
 /// Assemble `product` under `opts` with rules from `levels`; the run's report and, when
 /// `opts.capture` is set, the captured trace.
 pub fn assemble(

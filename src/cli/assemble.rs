@@ -192,6 +192,12 @@ pub fn run(a: &AssembleArgs) -> ExitCode {
     if let Err(e) = a.planner.apply(&mut o, &levels) {
         return bad(e);
     }
+    if a.cell.rules.is_some() {
+        match crate::cell::assemble::rule_warnings(&levels, &o) {
+            Ok(warnings) => warnings.iter().for_each(|w| eprintln!("{w}")),
+            Err(e) => return bad(e),
+        }
+    }
     o.watch = a.watch.unwrap_or(0);
     o.capture = a.watch.is_some();
     let trace_json = match &a.trace_json {
