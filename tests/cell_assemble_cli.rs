@@ -347,9 +347,29 @@ fn warnings_of_a_users_rule_files_are_printed_and_the_run_goes_on() {
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr).to_string();
     let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+    // `compare` over two sets that load the same files says each warning once.
+    let cmp = cli()
+        .args([
+            "compare",
+            "--model",
+            "plane-4",
+            "--sets",
+            "basic,extra;basic,extra",
+            "--csv",
+            "--rules",
+        ])
+        .arg(dir.join("levels.toml"))
+        .output()
+        .unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(out.status.code(), Some(0), "{err}");
     assert!(stdout.contains("complete: yes"), "{stdout}");
+    assert_eq!(cmp.status.code(), Some(0));
+    assert_eq!(
+        String::from_utf8_lossy(&cmp.stderr),
+        err,
+        "compare's warnings"
+    );
     let lines: Vec<&str> = err.lines().collect();
     assert_eq!(lines.len(), 2, "{err}");
     assert!(

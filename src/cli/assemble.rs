@@ -236,8 +236,19 @@ pub fn compare(a: &CompareArgs) -> ExitCode {
         (Err(e), _) | (_, Err(e)) => return bad(e),
     };
     let mut rows: Vec<AssemblyReport> = Vec::new();
+    // A user's rule files: each set's warnings, every line once.
+    let mut warned: std::collections::HashSet<String> = Default::default();
     for set in a.sets.split(';').filter(|s| !s.trim().is_empty()) {
         let names: Vec<String> = set.split(',').map(|s| s.trim().to_string()).collect();
+        if a.cell.rules.is_some() {
+            match crate::cell::assemble::rule_warnings(&levels, &options(&a.cell, &names)) {
+                Ok(warnings) => warnings
+                    .into_iter()
+                    .filter(|w| warned.insert(w.clone()))
+                    .for_each(|w| eprintln!("{w}")),
+                Err(e) => return bad(e),
+            }
+        }
         match assemble(&product, &levels, &options(&a.cell, &names)) {
             Ok((r, _)) => rows.push(r),
             Err(e) => return bad(e),
