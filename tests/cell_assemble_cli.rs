@@ -382,3 +382,47 @@ fn warnings_of_a_users_rule_files_are_printed_and_the_run_goes_on() {
         "{err}"
     );
 }
+
+/// `planner-effect --rules` prints the rule files' warnings as `assemble` does, once.
+#[test]
+fn planner_effect_prints_the_warnings_of_a_users_rule_files() {
+    let dir = std::env::temp_dir().join(format!("cognicell-warn-effect-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("strategies")).unwrap();
+    let rules = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("rules");
+    for f in [
+        "levels.toml",
+        "basic.soar",
+        "adjacency.soar",
+        "gripper.soar",
+        "mtm.soar",
+        "planner.soar",
+    ] {
+        std::fs::copy(rules.join(f), dir.join(f)).unwrap();
+    }
+    let mut gripper = std::fs::read_to_string(rules.join("gripper.soar")).unwrap();
+    gripper.push_str("sp {extra*mark (state <s> ^superstate nil) --> (<s> ^extra yes)}\n");
+    gripper.push_str("sp {extra*mark (state <s> ^superstate nil) --> (<s> ^extra yes)}\n");
+    std::fs::write(dir.join("gripper.soar"), &gripper).unwrap();
+    let out = cli()
+        .args([
+            "planner-effect",
+            "--types",
+            "slab",
+            "--sizes",
+            "8",
+            "--seeds",
+            "1",
+            "--csv",
+            "--rules",
+        ])
+        .arg(dir.join("levels.toml"))
+        .output()
+        .unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    let line = gripper.lines().count();
+    let want = format!("gripper.soar:{line}:5: warning: production `extra*mark` is defined again");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains(&want), "{err}");
+}

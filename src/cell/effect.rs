@@ -124,12 +124,15 @@ fn side(runs: &[AssemblyReport]) -> Side {
     }
 }
 
+/// The levels of every run (scenario 2 of the paper), the planner's added for the runs with it.
+pub const SCENARIO: [&str; 3] = ["basic", "adjacency", "gripper"];
+
 /// Run the grid: one row per model, in the order of `opts.types` then `opts.sizes`.
 pub fn planner_effect(
     levels: &Levels,
     opts: &EffectOptions,
 ) -> Result<Vec<EffectRow>, AssembleError> {
-    let scenario: Vec<String> = ["basic", "adjacency", "gripper"].map(String::from).to_vec();
+    let scenario: Vec<String> = SCENARIO.map(String::from).to_vec();
     let mut rows = Vec::new();
     for &t in &opts.types {
         for &size in &opts.sizes {

@@ -407,6 +407,18 @@ pub fn effect(a: &EffectArgs) -> ExitCode {
         },
         None => Levels::embedded(),
     };
+    if a.rules.is_some() {
+        // The runs load the scenario's levels with the planner's.
+        let o = AssembleOptions {
+            levels: crate::cell::effect::SCENARIO.map(String::from).to_vec(),
+            planner: Some(PlannerChoice::default()),
+            ..Default::default()
+        };
+        match crate::cell::assemble::rule_warnings(&levels, &o) {
+            Ok(warnings) => warnings.iter().for_each(|w| eprintln!("{w}")),
+            Err(e) => return bad(e),
+        }
+    }
     let opts = EffectOptions {
         types,
         sizes: a.sizes.clone(),
