@@ -206,23 +206,7 @@ pub fn rule_warnings(
             let path = loaded.sources.path(d.file).display();
             out.push(format!("{path}:{l}:{c}: warning: {}", d.message));
         }
-        for item in &loaded.items {
-            if let crate::lang::load::LoadedItem::Directive {
-                directive: crate::lang::directive::Directive::Excise(target),
-                ..
-            } = item
-            {
-                match target {
-                    crate::lang::directive::ExciseTarget::Names(names) => {
-                        for n in names {
-                            places.remove(n);
-                        }
-                    }
-                    _ => places.clear(),
-                }
-            }
-        }
-        places.extend(check::definition_places(&loaded));
+        check::note_definitions(&mut places, &loaded);
     }
     Ok(out)
 }

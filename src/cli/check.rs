@@ -60,7 +60,7 @@ pub fn check_files(args: &CheckArgs, color: bool) -> (String, Summary) {
         if !loaded.diagnostics.iter().any(|d| d.is_error()) {
             let (_, refused) = agent.load(&loaded);
             if refused.is_empty() {
-                places.extend(check::definition_places(&loaded));
+                check::note_definitions(&mut places, &loaded);
             }
             loaded.diagnostics.extend(refused);
         }

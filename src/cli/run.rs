@@ -88,7 +88,7 @@ pub fn run(args: &RunArgs) -> ExitCode {
         if !problems.is_empty() {
             return ExitCode::from(2);
         }
-        places.extend(crate::lang::check::definition_places(&loaded));
+        crate::lang::check::note_definitions(&mut places, &loaded);
         for e in sum.echoed {
             println!("{e}");
         }

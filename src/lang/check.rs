@@ -120,19 +120,26 @@ fn replaced(p: &Production, file: FileId, what: &str) -> Diagnostic {
     .in_file(file)
 }
 
-/// Where each production of `loaded` is defined ("path:line", the last definition of a
-/// name), for [`redefinitions`] in the loads that follow.
-pub fn definition_places(loaded: &Loaded) -> Vec<(String, String)> {
-    loaded
-        .productions()
-        .map(|(p, file)| {
-            let (line, _) = loaded.sources.line_col(file, p.name_span.start);
-            (
-                p.name.clone(),
-                format!("{}:{line}", loaded.sources.path(file).display()),
-            )
-        })
-        .collect()
+/// Note in `places` where each production of `loaded` is defined ("path:line", the last
+/// definition of a name), after forgetting the names it excises: what [`redefinitions`]
+/// consults for the loads that follow.
+pub fn note_definitions(places: &mut HashMap<String, String>, loaded: &Loaded) {
+    for d in loaded.directives() {
+        match d {
+            Directive::Excise(ExciseTarget::Names(names)) => {
+                for n in names {
+                    places.remove(n);
+                }
+            }
+            Directive::Excise(_) => places.clear(),
+            _ => {}
+        }
+    }
+    for (p, file) in loaded.productions() {
+        let (line, _) = loaded.sources.line_col(file, p.name_span.start);
+        let place = format!("{}:{line}", loaded.sources.path(file).display());
+        places.insert(p.name.clone(), place);
+    }
 }
 
 /// Check one production; diagnostics point into `file`.
