@@ -210,3 +210,52 @@ fn a_later_file_that_replaces_a_production_is_warned_of() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_production_that_duplicates_another_is_ignored_with_soars_warning() {
+    // `b` is `a` with other variable names and its conditions in another order; `c`
+    // (another file) repeats `a` word for word. Soar 9.6 ignores both: "Ignoring b
+    // because it is a duplicate of a". `d` differs in the order of its actions, which
+    // makes it another production to Soar.
+    let (dir, [one, two, _]) = scratch_files(
+        "duplicate",
+        [
+            "sp {a (state <s> ^superstate nil ^io <i>) --> (<s> ^x 1 ^y 2)}\n\
+             sp {b (state <t> ^io <j> ^superstate nil) --> (<t> ^x 1 ^y 2)}\n\
+             sp {d (state <s> ^superstate nil ^io <i>) --> (<s> ^y 2 ^x 1)}\n",
+            "sp {c (state <s> ^superstate nil ^io <i>) --> (<s> ^x 1 ^y 2)}\n",
+            "",
+        ],
+    );
+    for cmd in ["run", "check"] {
+        let out = run(cmd, &[&one, &two]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            out.status.code(),
+            Some(if cmd == "run" { 3 } else { 0 }),
+            "{cmd}: {err}"
+        );
+        assert!(
+            err.contains("Ignoring b because it is a duplicate of a"),
+            "{cmd}: {err}"
+        );
+        assert!(
+            err.contains("Ignoring c because it is a duplicate of a"),
+            "{cmd}: {err}"
+        );
+        assert!(!err.contains("Ignoring d"), "{cmd}: {err}");
+        assert!(
+            err.contains("a.soar:2:5") || err.contains("a.soar:2"),
+            "{cmd}: {err}"
+        );
+        if cmd == "run" {
+            // a and d fire once each; b and c are not there to fire.
+            let stdout = String::from_utf8_lossy(&out.stdout);
+            assert!(stdout.contains("\n2 production firings"), "{stdout}");
+        } else {
+            let stdout = String::from_utf8_lossy(&out.stdout);
+            assert!(stdout.contains("0 errors, 2 warnings"), "{stdout}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -227,12 +227,11 @@ fn numeric(values: &[(&str, f64)], policy: &str) -> String {
 
 #[test]
 fn numeric_values_sum_per_operator_under_epsilon_greedy_with_epsilon_zero() {
-    // a: 3 + 3 = 6 beats b: 5 when summed.
+    // a: 2 + 4 = 6 beats b: 5 when summed.
     let rules = numeric(
-        &[("a", 3.0), ("a", 3.0), ("b", 5.0)],
+        &[("a", 2.0), ("a", 4.0), ("b", 5.0)],
         "--epsilon-greedy --epsilon 0",
     );
-    // Two rules giving `a` the same value are still two preferences (different productions).
     for seed in 1..=5 {
         assert_eq!(selected(&decide(&["a", "b"], &rules, seed)), "a");
     }
@@ -240,11 +239,36 @@ fn numeric_values_sum_per_operator_under_epsilon_greedy_with_epsilon_zero() {
 
 #[test]
 fn numeric_values_average_per_operator_in_avg_mode() {
-    // a: (3 + 3) / 2 = 3 loses to b: 5 when averaged.
+    // a: (2 + 4) / 2 = 3 loses to b: 5 when averaged.
     let rules = numeric(
-        &[("a", 3.0), ("a", 3.0), ("b", 5.0)],
+        &[("a", 2.0), ("a", 4.0), ("b", 5.0)],
         "--epsilon-greedy --epsilon 0 --numeric-indifferent-mode avg",
     );
+    for seed in 1..=5 {
+        assert_eq!(selected(&decide(&["a", "b"], &rules, seed)), "b");
+    }
+}
+
+#[test]
+fn a_duplicate_rule_adds_no_second_numeric_value() {
+    // Two rules giving `a` 3 with the same conditions and actions are one production to
+    // Soar: it ignores the second ("Ignoring pref*num1 because it is a duplicate of
+    // pref*num0"), so a has 3, not 6, and b's 5 wins (Soar 9.6 selects b here).
+    let rules = numeric(
+        &[("a", 3.0), ("a", 3.0), ("b", 5.0)],
+        "--epsilon-greedy --epsilon 0",
+    );
+    let mut a = Agent::new(1);
+    let loaded =
+        cognicell::lang::load::load_str("<test>", &text(&["a", "b"], &rules), &Default::default());
+    let (sum, refused) = a.load(&loaded);
+    assert!(refused.is_empty(), "{refused:?}");
+    let ignored: Vec<&str> = sum.ignored.iter().map(|d| d.message.as_str()).collect();
+    assert_eq!(
+        ignored,
+        ["Ignoring pref*num1 because it is a duplicate of pref*num0"]
+    );
+    assert!(a.production("pref*num1").is_none());
     for seed in 1..=5 {
         assert_eq!(selected(&decide(&["a", "b"], &rules, seed)), "b");
     }

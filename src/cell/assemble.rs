@@ -185,7 +185,8 @@ pub fn load_levels(
 
 /// The warnings of the rule files an assembly under `opts` loads, one line each
 /// (`file:line:col: message`), in load order: Soar's pre-load checks' warnings per file
-/// and, across files, a production that a later file replaces. [`load_levels`] refuses
+/// and, across files, a production that a later file replaces and one the kernel ignores
+/// as a duplicate of another (as Soar does). [`load_levels`] refuses
 /// on errors and says nothing of warnings; the CLI prints these for a user's `--rules`.
 pub fn rule_warnings(
     levels: &Levels,
@@ -196,10 +197,16 @@ pub fn rule_warnings(
     let mut out = Vec::new();
     // Where each production loaded so far was defined (an excise forgets it).
     let mut places: std::collections::HashMap<String, String> = Default::default();
+    // The levels' rules loaded as the run loads them, for the productions it ignores as
+    // duplicates of others.
+    let mut agent = Agent::new(0);
     for (file, text) in levels.sources(&names)? {
         let loaded = crate::lang::load::load_str(&file, &text, &Default::default());
         let mut diags = check::check(&loaded);
         diags.extend(check::redefinitions(&loaded, |n| places.get(n).cloned()));
+        if !loaded.has_errors() {
+            diags.extend(agent.load(&loaded).0.ignored);
+        }
         diags.sort_by_key(|d| (d.file, d.span.start));
         for d in diags.iter().filter(|d| !d.is_error()) {
             let (l, c) = loaded.sources.line_col(d.file, d.span.start);

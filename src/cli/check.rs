@@ -58,11 +58,12 @@ pub fn check_files(args: &CheckArgs, color: bool) -> (String, Summary) {
         });
         loaded.diagnostics.extend(replaced);
         if !loaded.diagnostics.iter().any(|d| d.is_error()) {
-            let (_, refused) = agent.load(&loaded);
+            let (sum, refused) = agent.load(&loaded);
             if refused.is_empty() {
                 check::note_definitions(&mut places, &loaded);
             }
             loaded.diagnostics.extend(refused);
+            loaded.diagnostics.extend(sum.ignored);
         }
         loaded.diagnostics.sort_by_key(|d| (d.file, d.span.start));
         for d in &loaded.diagnostics {

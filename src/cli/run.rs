@@ -82,7 +82,7 @@ pub fn run(args: &RunArgs) -> ExitCode {
             return ExitCode::from(2);
         }
         let (sum, problems) = agent.load(&loaded);
-        for d in &problems {
+        for d in sum.ignored.iter().chain(&problems) {
             eprintln!("{}", d.render(&loaded.sources, color));
         }
         if !problems.is_empty() {

@@ -341,6 +341,9 @@ pub struct Agent {
     pub(super) prods: Vec<Option<Box<Production>>>,
     pub(super) by_rule: ByRule,
     pub(super) by_name: FxMap<String, usize>,
+    /// The productions by [`super::duplicate::signature`], to find a duplicate of a new one
+    /// (entries of excised productions are dropped when met).
+    pub(super) by_signature: FxMap<u64, Vec<usize>>,
     /// Which attributes the productions keep single-valued (a join-order hint).
     pub(super) valued: super::valued::AttrValues,
     /// Instantiations by key (see [`Agent::match_key`]; justifications take odd keys).
@@ -468,6 +471,7 @@ impl Agent {
             prods: Vec::new(),
             by_rule: ByRule::default(),
             by_name: FxMap::default(),
+            by_signature: FxMap::default(),
             insts: FxMap::default(),
             next_justification: 1,
             pending: PendingQueue::default(),
@@ -648,19 +652,36 @@ impl Agent {
 
     // ----- productions -----
 
-    /// Add (or replace, as Soar does with a duplicate name) a production.
-    pub fn add_production(&mut self, p: &ast::Production) -> Result<(), ProductionError> {
+    /// Add (or replace, as Soar does with a duplicate name) a production. `Ok(Some(name))`:
+    /// it was not added, being a duplicate of production `name` (Soar ignores it so).
+    pub fn add_production(
+        &mut self,
+        p: &ast::Production,
+    ) -> Result<Option<String>, ProductionError> {
         let prod = Production::compile(p, &mut self.syms)?;
         self.valued.note(&prod, &self.syms);
-        self.add_compiled(prod);
-        Ok(())
+        Ok(self.add_compiled(prod))
     }
 
     /// Add a compiled production whose actions [`AttrValues`](super::valued::AttrValues)
-    /// has noted (replacing one of the same name).
-    pub(super) fn add_compiled(&mut self, prod: Production) {
+    /// has noted (replacing one of the same name), unless it is a duplicate of one already
+    /// loaded under another name (see [`super::duplicate`]): then nothing is added and the
+    /// other's name comes back.
+    pub(super) fn add_compiled(&mut self, prod: Production) -> Option<String> {
         if self.by_name.contains_key(&prod.name) {
             self.excise(&prod.name);
+        }
+        let signature = super::duplicate::signature(&prod);
+        if let Some(list) = self.by_signature.get_mut(&signature) {
+            let prods = &self.prods;
+            list.retain(|&i| prods[i].is_some());
+            if let Some(other) = list
+                .iter()
+                .filter_map(|&i| prods[i].as_deref())
+                .find(|q| super::duplicate::same(&prod, q))
+            {
+                return Some(other.name.clone());
+            }
         }
         // The join order's hint: what the productions noted so far do with the attributes
         // this one tests. The architecture's own state attributes never count.
@@ -674,11 +695,13 @@ impl Agent {
         let idx = self.prods.len();
         let rule = prod.lhs.clone();
         self.by_name.insert(prod.name.clone(), idx);
+        self.by_signature.entry(signature).or_default().push(idx);
         self.prods.push(Some(Box::new(prod)));
         let ctx = Ctx::new(&self.wm, &self.syms);
         let id = self.matcher.add_rule(rule, &ctx);
         self.by_rule.insert(id, idx);
         self.take_matches();
+        None
     }
 
     /// Excise a production: its instantiations retract. Returns whether it existed.

@@ -13,7 +13,7 @@ use crate::lang::load::{Loaded, LoadedItem};
 use crate::lang::{Diagnostic, ast};
 
 /// What loading did.
-#[derive(Debug, Default, Clone, PartialEq)]
+#[derive(Debug, Default, Clone)]
 pub struct LoadSummary {
     /// Productions added.
     pub productions: usize,
@@ -21,6 +21,9 @@ pub struct LoadSummary {
     pub directives: usize,
     /// Text that `echo` printed.
     pub echoed: Vec<String>,
+    /// Productions not added because each duplicates one already loaded (Soar's
+    /// "Ignoring B because it is a duplicate of A"), as warnings at their names.
+    pub ignored: Vec<Diagnostic>,
 }
 
 impl Agent {
@@ -30,6 +33,8 @@ impl Agent {
     /// to a state, an unbound RHS variable, ...) is refused with the checks' errors, since
     /// the kernel relies on what they guarantee, and so is one the matcher cannot compile.
     /// (Callers that print the checks' warnings run [`crate::lang::check::check`] first.)
+    /// A production that duplicates one already loaded is not added, as in Soar; the
+    /// summary's `ignored` says so.
     pub fn load(&mut self, loaded: &Loaded) -> (LoadSummary, Vec<Diagnostic>) {
         let mut sum = LoadSummary::default();
         let mut diags = Vec::new();
@@ -67,11 +72,11 @@ impl Agent {
         }
         for (item, prod) in loaded.items.iter().zip(compiled) {
             match (item, prod) {
-                (LoadedItem::Production { .. }, Some(prod)) => match prod {
-                    Ok(p) => {
-                        self.add_compiled(p);
-                        sum.productions += 1;
-                    }
+                (LoadedItem::Production { production, file }, Some(prod)) => match prod {
+                    Ok(p) => match self.add_compiled(p) {
+                        None => sum.productions += 1,
+                        Some(other) => sum.ignored.push(ignored(production, *file, &other)),
+                    },
                     Err(failed) => diags.extend(failed),
                 },
                 (LoadedItem::Production { .. }, None) => {}
@@ -202,4 +207,21 @@ impl Agent {
         }
         Ok(())
     }
+}
+
+/// The warning for production `p`, not added because it duplicates `other`.
+fn ignored(p: &ast::Production, file: crate::lang::FileId, other: &str) -> Diagnostic {
+    Diagnostic::warning(
+        "kernel::duplicate-production",
+        p.name_span,
+        format!("Ignoring {} because it is a duplicate of {other}", p.name),
+    )
+    .in_file(file)
+    .with_label("the same conditions and actions")
+    .with_help(format!(
+        "Soar does not add a production whose conditions (in any order, with any variable \
+         names) and actions are those of one already loaded, so `{}` never fires; remove it, \
+         or change it if it is meant to do something else",
+        p.name
+    ))
 }

@@ -13,6 +13,7 @@ mod agent;
 pub mod bench;
 mod by_id;
 mod cycle;
+mod duplicate;
 pub mod exploration;
 pub mod load;
 mod ownership;

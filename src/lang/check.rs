@@ -65,6 +65,35 @@ pub fn check(loaded: &Loaded) -> Vec<Diagnostic> {
                 }
                 _ => defined.clear(),
             },
+            LoadedItem::Directive {
+                directive: Directive::IndifferentSelection(sel),
+                file,
+                span,
+            } => {
+                let given = [
+                    sel.policy.is_some(),
+                    sel.epsilon.is_some(),
+                    sel.temperature.is_some(),
+                    sel.numeric_indifferent_mode.is_some(),
+                ];
+                if given.iter().filter(|g| **g).count() > 1 {
+                    out.push(
+                        Diagnostic::warning(
+                            "lang::one-option-per-command",
+                            *span,
+                            "Soar 9.6 refuses more than one option in one `indifferent-selection` \
+                             command (\"takes only one option at a time\")",
+                        )
+                        .in_file(*file)
+                        .with_label("cognicell applies each of these")
+                        .with_help(
+                            "write one command per option, e.g. `decide indifferent-selection \
+                             --epsilon-greedy` and then `decide indifferent-selection --epsilon 0`, \
+                             so that Soar loads the file too",
+                        ),
+                    );
+                }
+            }
             LoadedItem::Directive { .. } => {}
         }
     }
@@ -879,6 +908,30 @@ mod tests {
             }
         }
         out
+    }
+
+    /// The codes `check` gives a whole loaded text (commands too).
+    fn load_codes(text: &str) -> Vec<&'static str> {
+        let loaded = crate::lang::load::load_str("<test>", text, &Default::default());
+        assert!(!loaded.has_errors(), "{:?}", loaded.diagnostics);
+        check(&loaded).into_iter().map(|d| d.code).collect()
+    }
+
+    #[test]
+    fn two_options_in_one_indifferent_selection_command_are_warned_of() {
+        const W: &str = "lang::one-option-per-command";
+        assert_eq!(
+            load_codes("decide indifferent-selection --epsilon-greedy --epsilon 0"),
+            [W]
+        );
+        assert_eq!(
+            load_codes("indifferent-selection --softmax --numeric-indifferent-mode avg"),
+            [W]
+        );
+        assert!(
+            load_codes("indifferent-selection --epsilon-greedy\nindifferent-selection --epsilon 0")
+                .is_empty()
+        );
     }
 
     #[test]
