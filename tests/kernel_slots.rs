@@ -120,3 +120,41 @@ proptest! {
         prop_assert!(fast == whole, "traces differ");
     }
 }
+
+/// One application rejects and replaces two o-supported values (`^a`, `^flag`). Soar takes
+/// out what o-rejects reject in the order the actions wrote them, so the slots are decided
+/// flag first: `^flag on` gets the older timetag, `^a 1` goes into the RETE first (Soar adds
+/// a phase's WMEs newest first), and the reject that `^flag on` completes fires before the
+/// proposal `^a 1` completes. The timetags and the order are Soar 9.6's on this agent.
+#[test]
+fn o_rejects_are_taken_out_in_the_order_of_the_actions() {
+    let mut a = Agent::new(1);
+    let diags = a.load_text(
+        "sp {init*propose (state <s> ^superstate nil -^ready) --> (<s> ^operator <o> + =) (<o> ^name init)}
+         sp {init*apply (state <s> ^operator.name init) --> (<s> ^ready yes ^a 0 ^flag off)}
+         sp {zeta*propose (state <s> ^ready yes ^a < 3) --> (<s> ^operator <o> + =) (<o> ^name zeta)}
+         sp {zeta*apply (state <s> ^operator.name zeta ^a <a> ^flag <f>)
+            --> (<s> ^a <a> - ^a (+ <a> 1)) (<s> ^flag <f> - ^flag (ifeq <f> on off on))}
+         sp {reject*zeta (state <s> ^operator <o> + ^flag on) (<o> ^name zeta) --> (<s> ^operator <o> -)}",
+    );
+    assert!(diags.iter().all(|d| !d.is_error()), "{diags:?}");
+    a.tracer.watch = 4;
+    a.tracer.capture();
+    a.run(Some(3));
+    let trace = a.tracer.take_captured();
+    let after = &trace[trace.find("Firing zeta*apply").expect("zeta applies")..];
+    let lines: Vec<&str> = after.lines().take(7).collect();
+    assert_eq!(
+        lines,
+        [
+            "Firing zeta*apply",
+            "=>WM: (23: S1 ^flag on)",
+            "=>WM: (24: S1 ^a 1)",
+            "<=WM: (18: S1 ^a 0)",
+            "<=WM: (19: S1 ^flag off)",
+            "Firing reject*zeta",
+            "Firing zeta*propose",
+        ],
+        "{trace}"
+    );
+}

@@ -38,12 +38,10 @@ fn water_jug_watch_1() {
 }
 
 #[test]
-fn water_jug_watch_5() {
-    if let Some(t) = trace(
-        "soar-unit/FunctionalTests_testWaterJug.soar",
-        5,
-        Some(20000),
-    ) {
+fn water_jug_watch_5_first_decisions() {
+    // The run's length depends on its random choices (a few decisions or hundreds); the
+    // first 40 show every kind of event, and watch 1 covers the whole run.
+    if let Some(t) = trace("soar-unit/FunctionalTests_testWaterJug.soar", 5, Some(40)) {
         insta::assert_snapshot!(t);
     }
 }

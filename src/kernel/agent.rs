@@ -360,6 +360,8 @@ pub struct Agent {
     pub(super) pref_scratch: Vec<PrefId>,
     /// The preferences of a slot an o-reject passes over (storage kept).
     reject_scratch: Vec<PrefId>,
+    /// The o-supported rejects of one preference phase, in Soar's order (scratch).
+    o_reject_scratch: Vec<PrefId>,
     /// The preferences of a substate instantiation while its results are found.
     learn_scratch: Vec<PrefId>,
     /// The records `release_record` frees in turn (storage kept).
@@ -480,6 +482,7 @@ impl Agent {
             fired_scratch: Vec::new(),
             pref_scratch: Vec::new(),
             reject_scratch: Vec::new(),
+            o_reject_scratch: Vec::new(),
             learn_scratch: Vec::new(),
             release_scratch: Vec::new(),
             ground_scratch: Default::default(),
@@ -1737,14 +1740,24 @@ impl Agent {
         // Each instantiation's list is read once into scratch storage (an instantiation's
         // preferences do not change once it has fired), not looked up per preference.
         let mut ids = std::mem::take(&mut self.pref_scratch);
+        // Soar collects the o-supported rejects as it walks the preferences (pushing each
+        // on a list's head) and takes the existing preferences they reject out first, so
+        // in the reverse of that walk: the order in which their slots are decided, and so
+        // their new WMEs' timetags, follow it.
+        let mut o_rejects = std::mem::take(&mut self.o_reject_scratch);
+        o_rejects.clear();
         for k in fired.iter().rev() {
-            ids.clear();
-            ids.extend_from_slice(&self.insts[k].prefs);
-            for &pid in ids.iter().rev() {
+            for &pid in self.insts[k].prefs.iter().rev() {
                 let p = self.pref(pid);
-                if p.ty == PrefType::Reject
-                    && p.o_supported
-                    && let value = p.value
+                if p.ty == PrefType::Reject && p.o_supported {
+                    o_rejects.push(pid);
+                }
+            }
+        }
+        for &pid in o_rejects.iter().rev() {
+            {
+                let p = self.pref(pid);
+                if let value = p.value
                     && let Some(s) = self.find_slot(p.id, p.attr)
                 {
                     let mut all = std::mem::take(&mut self.reject_scratch);
@@ -1765,6 +1778,7 @@ impl Agent {
                 }
             }
         }
+        self.o_reject_scratch = o_rejects;
         for k in fired.iter().rev() {
             ids.clear();
             ids.extend_from_slice(&self.insts[k].prefs);
