@@ -1737,9 +1737,6 @@ impl Agent {
 
     /// Assert the preferences of newly fired instantiations (o-rejects first).
     pub(super) fn assert_new_preferences(&mut self, fired: &[u64]) {
-        // Each instantiation's list is read once into scratch storage (an instantiation's
-        // preferences do not change once it has fired), not looked up per preference.
-        let mut ids = std::mem::take(&mut self.pref_scratch);
         // Soar collects the o-supported rejects as it walks the preferences (pushing each
         // on a list's head) and takes the existing preferences they reject out first, so
         // in the reverse of that walk: the order in which their slots are decided, and so
@@ -1755,30 +1752,29 @@ impl Agent {
             }
         }
         for &pid in o_rejects.iter().rev() {
-            {
-                let p = self.pref(pid);
-                if let value = p.value
-                    && let Some(s) = self.find_slot(p.id, p.attr)
-                {
-                    let mut all = std::mem::take(&mut self.reject_scratch);
-                    all.clear();
-                    all.extend(self.slots[s].lists.iter().flatten().copied());
-                    for &q in &all {
-                        if self.pref(q).value == value {
-                            self.remove_pref_from_tm(q);
-                            let qi = self.pref(q).inst;
-                            if qi.is_none()
-                                || !qi.is_some_and(|i| self.insts.contains_key(&i.key()))
-                            {
-                                self.free_pref(q);
-                            }
-                        }
+            let p = self.pref(pid);
+            let value = p.value;
+            let Some(s) = self.find_slot(p.id, p.attr) else {
+                continue;
+            };
+            let mut all = std::mem::take(&mut self.reject_scratch);
+            all.clear();
+            all.extend(self.slots[s].lists.iter().flatten().copied());
+            for &q in &all {
+                if self.pref(q).value == value {
+                    self.remove_pref_from_tm(q);
+                    let qi = self.pref(q).inst;
+                    if qi.is_none() || !qi.is_some_and(|i| self.insts.contains_key(&i.key())) {
+                        self.free_pref(q);
                     }
-                    self.reject_scratch = all;
                 }
             }
+            self.reject_scratch = all;
         }
         self.o_reject_scratch = o_rejects;
+        // Each instantiation's list is read once into scratch storage (an instantiation's
+        // preferences do not change once it has fired), not looked up per preference.
+        let mut ids = std::mem::take(&mut self.pref_scratch);
         for k in fired.iter().rev() {
             ids.clear();
             ids.extend_from_slice(&self.insts[k].prefs);
