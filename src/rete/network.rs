@@ -325,12 +325,18 @@ impl Rete {
             return;
         }
         self.known[i] = true;
-        self.begin();
         let wme = *cx.wm.wme(w);
         let mut amems = std::mem::take(&mut self.scratch_amems);
-        let mut succ = std::mem::take(&mut self.scratch_succ);
         amems.clear();
         self.alpha.add_wme(w, &wme, cx.syms, cx.wm, &mut amems);
+        if amems.is_empty() {
+            // In no memory (a proposal's `(S1 ^operator O1 +)` when no rule tests
+            // acceptable preferences): no node hears of it, and no memory flipped.
+            self.scratch_amems = amems;
+            return;
+        }
+        self.begin();
+        let mut succ = std::mem::take(&mut self.scratch_succ);
         if !self.alpha.flipped.is_empty() {
             let flipped = std::mem::take(&mut self.alpha.flipped);
             for &a in &flipped {
