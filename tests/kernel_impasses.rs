@@ -549,3 +549,77 @@ fn justification_negations_lose_relational_tests_on_variables_as_in_soar() {
         assert_eq!(trace.contains("O: O2 (go)"), go, "{neg}: {trace}");
     }
 }
+
+/// Two tied operators, each made best by a rule in the tie substate; the rule for `a`
+/// tests `^item-count`, a WME the architecture makes anew every decision while the tie
+/// lasts, so it fires again each decision and returns the same result.
+const REDERIVED: &str = "
+sp {propose*a (state <s> ^superstate nil) --> (<s> ^operator <o> +) (<o> ^name a)}
+sp {propose*b (state <s> ^superstate nil) --> (<s> ^operator <o> +) (<o> ^name b)}
+sp {tie*best*a
+   (state <s> ^impasse tie ^item-count 2 ^superstate <ss> ^item <i>)
+   (<i> ^name a)
+-->
+   (<ss> ^operator <i> >)}
+sp {tie*best*b
+   (state <s> ^impasse tie ^superstate <ss> ^item <i>)
+   (<i> ^name b)
+-->
+   (<ss> ^operator <i> >)}
+";
+
+#[test]
+fn a_tie_keeps_its_items_and_makes_its_counts_anew_each_decision() {
+    // Soar 9.6 on REDERIVED: the tie's WMEs are (32, 33: ^item), (34: ^item-count),
+    // (35, 36: ^non-numeric), (37: ^non-numeric-count); each later decision makes the two
+    // counts anew (38 and 39 at the second, 54 and 55 at the third) and keeps the others.
+    let mut a = agent(REDERIVED);
+    a.tracer.watch = 4;
+    a.run(Some(3));
+    let trace = a.tracer.take_captured();
+    let mut tie: Vec<&str> = trace
+        .lines()
+        .filter(|l| l.contains(" S2 ^item") || l.contains(" S2 ^non-numeric"))
+        .collect();
+    tie.sort_by_key(|l| !l.starts_with("=>"));
+    assert_eq!(
+        tie,
+        [
+            "=>WM: (32: S2 ^item O2)",
+            "=>WM: (33: S2 ^item O1)",
+            "=>WM: (34: S2 ^item-count 2)",
+            "=>WM: (35: S2 ^non-numeric O2)",
+            "=>WM: (36: S2 ^non-numeric O1)",
+            "=>WM: (37: S2 ^non-numeric-count 2)",
+            "=>WM: (38: S2 ^item-count 2)",
+            "=>WM: (39: S2 ^non-numeric-count 2)",
+            "=>WM: (54: S2 ^item-count 2)",
+            "=>WM: (55: S2 ^non-numeric-count 2)",
+            "<=WM: (37: S2 ^non-numeric-count 2)",
+            "<=WM: (34: S2 ^item-count 2)",
+            "<=WM: (39: S2 ^non-numeric-count 2)",
+            "<=WM: (38: S2 ^item-count 2)",
+        ],
+        "{trace}"
+    );
+}
+
+#[test]
+fn a_result_derived_again_replaces_its_justification() {
+    // Each decision `tie*best*a` fires again and its new justification duplicates the
+    // last one, which Soar 9.6 excises: the old justification's instantiation retracts in
+    // an elaboration cycle of its own at the top state. Soar's counts after each of six
+    // decisions: elaboration cycles 1 2 4 6 8 10, firings 2 4 5 6 7 8.
+    let mut got = Vec::new();
+    for d in 1..=6 {
+        let mut a = agent(REDERIVED);
+        a.tracer.watch = 0;
+        a.run(Some(d));
+        got.push((a.stats.elaboration_cycles, a.stats.firings));
+    }
+    assert_eq!(
+        got,
+        [(1, 2), (2, 4), (4, 5), (6, 6), (8, 7), (10, 8)],
+        "(elaboration cycles, firings) after 1..6 decisions"
+    );
+}

@@ -427,6 +427,12 @@ pub struct Agent {
     pub(super) neg_watch: FxMap<Symbol, Vec<u64>>,
     /// Justifications (instantiation keys) by the timetags of their grounds.
     pub(super) justified_by: FxMap<u64, Vec<u64>>,
+    /// Live justifications by a hash of what they are (grounds, negations, results; see
+    /// `results::justification_signature`): a new one that duplicates one of them
+    /// replaces it, as Soar 9.6 does.
+    pub(super) justifications_by_signature: FxMap<u64, Vec<u64>>,
+    /// Each live justification's signature (its key in `justifications_by_signature`).
+    pub(super) justification_signature: FxMap<u64, u64>,
     /// What substate instantiations matched, for backtracing (see `results.rs`).
     pub(super) records: FxMap<u64, super::results::Record>,
     /// The slots of each identifier, with their attributes: most identifiers have a few,
@@ -519,6 +525,8 @@ impl Agent {
             changes: Vec::new(),
             goal_depth_exceeded: false,
             justified_by: FxMap::default(),
+            justifications_by_signature: FxMap::default(),
+            justification_signature: FxMap::default(),
             neg_watch: FxMap::default(),
             records: FxMap::default(),
             new_justifications: Vec::new(),
@@ -1467,6 +1475,9 @@ impl Agent {
         let Some(inst) = self.insts.remove(&key) else {
             return;
         };
+        if inst.prod == super::results::JUSTIFICATION {
+            self.forget_justification(key);
+        }
         // Soar traces a retraction only when it takes an i-supported preference away.
         let retracts_some = inst.prefs.iter().any(|pid| {
             self.prefs[pid.0 as usize]

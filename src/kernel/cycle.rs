@@ -93,35 +93,12 @@ impl Agent {
     }
 
     /// Keep the `^item`, `^item-count`, `^non-numeric` and `^non-numeric-count` WMEs of
-    /// goal `g` equal to `items`.
+    /// goal `g` equal to `items`, as Soar's `update_impasse_items` does: `^item` and
+    /// `^non-numeric` WMEs whose value stays are kept, the two counts are made anew every
+    /// time (so a rule testing `^item-count` matches again), items before non-numerics.
     fn update_items(&mut self, g: usize, items: &[PrefId]) {
         let s = self.goals[g].id;
         let values: Vec<Symbol> = items.iter().map(|p| self.pref(*p).value).collect();
-        let old = std::mem::take(&mut self.goals[g].items);
-        let mut keep = Vec::new();
-        for (v, w) in old {
-            if values.contains(&v) {
-                keep.push((v, w))
-            } else {
-                self.wm_remove(w)
-            }
-        }
-        for w in std::mem::take(&mut self.goals[g].counts) {
-            self.wm_remove(w);
-        }
-        let item = self.known.arch.item;
-        for v in &values {
-            if !keep.iter().any(|(x, _)| x == v) {
-                let w = self.wm_add(s, item, *v, false);
-                keep.push((*v, w));
-            }
-        }
-        self.goals[g].items = keep;
-        let mut counts = Vec::new();
-        if !values.is_empty() {
-            let a = self.known.arch.item_count;
-            counts.push(self.wm_add(s, a, Symbol::int(values.len() as i64), false));
-        }
         let slot = self.goals.get(g.wrapping_sub(1)).map(|sup| sup.slot);
         let non_numeric: Vec<Symbol> = values
             .iter()
@@ -135,13 +112,66 @@ impl Agent {
                 })
             })
             .collect();
-        let a = self.known.arch.non_numeric;
-        for v in &non_numeric {
-            counts.push(self.wm_add(s, a, *v, false));
+        let arch = self.known.arch;
+        let old_items = std::mem::take(&mut self.goals[g].items);
+        let old_counts = std::mem::take(&mut self.goals[g].counts);
+        let attr_of = |a: &Agent, w: crate::wm::WmeId| a.wm.wme(w).attr;
+        // The items and their count.
+        let mut keep = Vec::new();
+        for (v, w) in old_items {
+            if values.contains(&v) {
+                keep.push((v, w))
+            } else {
+                self.wm_remove(w)
+            }
         }
+        for &w in &old_counts {
+            if attr_of(self, w) == arch.item_count {
+                self.wm_remove(w);
+            }
+        }
+        for v in &values {
+            if !keep.iter().any(|(x, _)| x == v) {
+                let w = self.wm_add(s, arch.item, *v, false);
+                keep.push((*v, w));
+            }
+        }
+        self.goals[g].items = keep;
+        let mut counts = Vec::new();
+        if !values.is_empty() {
+            counts.push(self.wm_add(s, arch.item_count, Symbol::int(values.len() as i64), false));
+        }
+        // The non-numeric items and their count.
+        let mut kept_nn = Vec::new();
+        for &w in &old_counts {
+            let (a, v) = {
+                let x = self.wm.wme(w);
+                (x.attr, x.value)
+            };
+            if a == arch.non_numeric {
+                if non_numeric.contains(&v) {
+                    kept_nn.push((v, w));
+                } else {
+                    self.wm_remove(w);
+                }
+            } else if a == arch.non_numeric_count {
+                self.wm_remove(w);
+            }
+        }
+        for v in &non_numeric {
+            if !kept_nn.iter().any(|(x, _)| x == v) {
+                let w = self.wm_add(s, arch.non_numeric, *v, false);
+                kept_nn.push((*v, w));
+            }
+        }
+        counts.extend(kept_nn.iter().map(|(_, w)| *w));
         if !non_numeric.is_empty() {
-            let a = self.known.arch.non_numeric_count;
-            counts.push(self.wm_add(s, a, Symbol::int(non_numeric.len() as i64), false));
+            counts.push(self.wm_add(
+                s,
+                arch.non_numeric_count,
+                Symbol::int(non_numeric.len() as i64),
+                false,
+            ));
         }
         self.goals[g].counts = counts;
     }

@@ -523,6 +523,33 @@ impl Agent {
         }
         let jkey = self.next_justification << 1 | 1;
         self.next_justification += 1;
+        // A justification that duplicates a live one (the same grounds, negations and
+        // results: a substate derived the same result again) replaces it. Soar 9.6 excises
+        // the old one ("Excising justification justify1 to replace with duplicate
+        // justify5"), so its instantiation retracts, at its own level, in an elaboration
+        // cycle of its own.
+        let signature = justification_signature(&grounds, &negs, &results, self);
+        let bucket = self
+            .justifications_by_signature
+            .remove(&signature)
+            .unwrap_or_default();
+        let mut live = Vec::with_capacity(bucket.len() + 1);
+        for old in bucket {
+            if self.insts.get(&old).is_none_or(|i| i.prod != JUSTIFICATION) {
+                continue;
+            }
+            if self.same_justification(old, &grounds, &negs, &results) {
+                if !self.retractions.iter().any(|r| r.0 == old) {
+                    let level = self.retraction_level(old);
+                    self.retractions.push((old, level));
+                }
+            } else {
+                live.push(old);
+            }
+        }
+        live.push(jkey);
+        self.justifications_by_signature.insert(signature, live);
+        self.justification_signature.insert(jkey, signature);
         // The justification's record: its grounds, keeping their traces alive.
         for t in grounds.iter().filter_map(|c| c.trace) {
             if let Some(r) = self.records.get_mut(&t) {
@@ -586,7 +613,90 @@ impl Agent {
     }
 }
 
+/// A hash of what a justification is: its grounds as a set of `(id ^attr value)` (their
+/// timetags do not count: the same structure made anew is the same condition), its
+/// negated conditions' identifiers, and its results in order.
+fn justification_signature(
+    grounds: &[Cond],
+    negs: &[NegCond],
+    results: &[PrefId],
+    a: &Agent,
+) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut g: Vec<(u64, u64, u64, bool)> = grounds
+        .iter()
+        .map(|c| (c.id.bits(), c.attr.bits(), c.value.bits(), c.acceptable))
+        .collect();
+    g.sort_unstable();
+    g.dedup();
+    let mut h = crate::rete::store::FxHasher::default();
+    g.hash(&mut h);
+    let mut n: Vec<u64> = negs.iter().map(|n| n.id.bits()).collect();
+    n.sort_unstable();
+    n.hash(&mut h);
+    for r in results {
+        let p = a.pref(*r);
+        (
+            p.ty,
+            p.id.bits(),
+            p.attr.bits(),
+            p.value.bits(),
+            p.referent.map(|r| r.bits()),
+        )
+            .hash(&mut h);
+    }
+    h.finish()
+}
+
 impl Agent {
+    /// Whether live justification `old` has these grounds (as a set of `(id ^attr
+    /// value)`), negations (as a set) and results (in order, compared by what they say).
+    fn same_justification(
+        &self,
+        old: u64,
+        grounds: &[Cond],
+        negs: &[NegCond],
+        results: &[PrefId],
+    ) -> bool {
+        let (Some(rec), Some(inst)) = (self.records.get(&old), self.insts.get(&old)) else {
+            return false;
+        };
+        let key = |c: &Cond| (c.id, c.attr, c.value, c.acceptable);
+        let covers = |a: &[Cond], b: &[Cond]| a.iter().all(|x| b.iter().any(|y| key(x) == key(y)));
+        if !covers(&rec.conds, grounds) || !covers(grounds, &rec.conds) {
+            return false;
+        }
+        if rec.negs.len() != negs.len() || !negs.iter().all(|n| rec.negs.contains(n)) {
+            return false;
+        }
+        // The clones were made from the results in reverse order.
+        if inst.prefs.len() != results.len() {
+            return false;
+        }
+        let what = |p: PrefId| {
+            let p = self.pref(p);
+            (p.ty, p.id, p.attr, p.value, p.referent)
+        };
+        inst.prefs
+            .iter()
+            .rev()
+            .zip(results)
+            .all(|(c, r)| what(*c) == what(*r))
+    }
+
+    /// Justification `key` is gone: it can no longer be replaced.
+    pub(super) fn forget_justification(&mut self, key: u64) {
+        let Some(sig) = self.justification_signature.remove(&key) else {
+            return;
+        };
+        if let Some(bucket) = self.justifications_by_signature.get_mut(&sig) {
+            bucket.retain(|k| *k != key);
+            if bucket.is_empty() {
+                self.justifications_by_signature.remove(&sig);
+            }
+        }
+    }
+
     /// A WME is being added: a justification whose negated condition it violates retracts.
     pub(super) fn check_negations(&mut self, w: WmeId) {
         // No justification watches a negation (the usual case): no probe per WME.
