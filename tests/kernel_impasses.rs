@@ -623,3 +623,51 @@ fn a_result_derived_again_replaces_its_justification() {
         "(elaboration cycles, firings) after 1..6 decisions"
     );
 }
+
+#[test]
+fn watch_5_prints_preferences_and_justifications_as_soar_does() {
+    // Lines Soar 9.6 prints at `watch 5` for the same agents: a substate's preference
+    // carries its level, a justification's copy of a result and its retraction name the
+    // justification (`justifyN`, N odd), an o-supported one says `:O`, and a second
+    // o-supported copy of a top-state value is ignored.
+    let mut a = agent(REDERIVED);
+    a.tracer.watch = 5;
+    a.run(Some(3));
+    let trace = a.tracer.take_captured();
+    let second = &trace[trace.find("     2:").expect("decision 2")..];
+    let lines: Vec<&str> = second
+        .lines()
+        .filter(|l| l.starts_with("+ ") || l.starts_with("- ") || l.starts_with("Retracting"))
+        .collect();
+    assert_eq!(
+        lines,
+        [
+            "+ (S1 ^operator O2 >) (justify5)",
+            "+ (S1 ^operator O2 >) [level 2] (tie*best*a)",
+            "Retracting tie*best*a",
+            "- (S1 ^operator O2 >) [level 2] (tie*best*a)",
+            "Retracting justify1",
+            "- (S1 ^operator O2 >) (justify1)",
+        ],
+        "{trace}"
+    );
+    let mut a = agent(
+        "sp {init*propose (state <s> ^superstate nil -^ready) --> (<s> ^operator <o> + =) (<o> ^name init)}
+         sp {init*apply (state <s> ^operator.name init) --> (<s> ^ready yes ^x 1 ^x 2)}
+         sp {go*propose (state <s> ^ready yes -^done) --> (<s> ^operator <o> +) (<o> ^name go)}
+         sp {go*apply (state <s> ^operator.name go ^x <x>) --> (<s> ^done yes)}",
+    );
+    a.tracer.watch = 5;
+    a.run(Some(3));
+    let trace = a.tracer.take_captured();
+    let done: Vec<&str> = trace.lines().filter(|l| l.contains("^done")).collect();
+    assert_eq!(
+        done,
+        [
+            "+ (S1 ^done yes +  :O ) (go*apply)",
+            "+ (S1 ^done yes +  :O ) (go*apply) ALREADY SUPPORTED ON TOP LEVEL.  IGNORING.",
+            "=>WM: (23: S1 ^done yes)",
+        ],
+        "{trace}"
+    );
+}

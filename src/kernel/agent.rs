@@ -1484,17 +1484,24 @@ impl Agent {
                 .as_ref()
                 .is_some_and(|p| p.inst == Some(InstId::new(key)) && p.in_tm && !p.o_supported)
         });
-        if retracts_some
-            && self.tracer.wants(3)
-            && let Some(Some(p)) = self.prods.get(inst.prod)
-        {
-            let e = Event::Firing {
-                production: p.name.clone(),
-                retract: true,
-                level: inst.level,
-                o_support: inst.o,
+        if retracts_some && self.tracer.wants(3) {
+            let name = if inst.prod == super::results::JUSTIFICATION {
+                Some(super::results::justification_name(key))
+            } else {
+                self.prods
+                    .get(inst.prod)
+                    .and_then(|p| p.as_ref())
+                    .map(|p| p.name.clone())
             };
-            self.tracer.emit(&e);
+            if let Some(production) = name {
+                let e = Event::Firing {
+                    production,
+                    retract: true,
+                    level: inst.level,
+                    o_support: inst.o,
+                };
+                self.tracer.emit(&e);
+            }
         }
         for pid in inst.prefs {
             let Some(p) = self.prefs[pid.0 as usize].as_ref() else {
@@ -1626,6 +1633,17 @@ impl Agent {
                 q.value == value && q.o_supported && q.level == 1
             });
             if dup {
+                if self.tracer.wants(5) {
+                    let e = Event::Preference {
+                        add: true,
+                        text: self.pref_text(pid),
+                        o_supported,
+                        level,
+                        production: self.pref_source(pid, production),
+                        ignored: true,
+                    };
+                    self.tracer.emit(&e);
+                }
                 return false;
             }
         }
@@ -1653,7 +1671,10 @@ impl Agent {
             let e = Event::Preference {
                 add: true,
                 text: self.pref_text(pid),
-                production: self.prod_name(production),
+                o_supported,
+                level,
+                production: self.pref_source(pid, production),
+                ignored: false,
             };
             self.tracer.emit(&e);
         }
@@ -1685,6 +1706,15 @@ impl Agent {
         self.level_prefs
             .get_mut(level as usize)
             .map_or_else(Vec::new, |l| l.take(|p| live_at(prefs, p, level)))
+    }
+
+    /// What made preference `pid`, as Soar's traces name it: the justification for a
+    /// justification's copy of a result (`justify5`), else production `production`.
+    fn pref_source(&self, pid: PrefId, production: usize) -> String {
+        match self.pref(pid).origin.map(InstId::key) {
+            Some(k) if k & 1 == 1 => super::results::justification_name(k),
+            _ => self.prod_name(production),
+        }
     }
 
     pub(super) fn prod_name(&self, i: usize) -> String {
@@ -1724,7 +1754,10 @@ impl Agent {
             let e = Event::Preference {
                 add: false,
                 text: self.pref_text(pid),
-                production: self.prod_name(production),
+                o_supported: self.pref(pid).o_supported,
+                level: self.pref(pid).level,
+                production: self.pref_source(pid, production),
+                ignored: false,
             };
             self.tracer.emit(&e);
         }

@@ -519,6 +519,9 @@ impl Agent {
                 })
             });
         if !matches && !o {
+            // Soar builds it all the same (its instantiation does not match), so it takes
+            // a justification's number.
+            self.next_justification += 1;
             return None;
         }
         let jkey = self.next_justification << 1 | 1;
@@ -611,6 +614,12 @@ impl Agent {
         }
         Some(jkey)
     }
+}
+
+/// The name Soar gives justification `key` in its traces: `justify1`, `justify3`, ... (Soar
+/// counts by two; keys are `2n + 1` from n = 1, see `Agent::match_key`).
+pub(super) fn justification_name(key: u64) -> String {
+    format!("justify{}", key - 2)
 }
 
 /// A hash of what a justification is: its grounds as a set of `(id ^attr value)` (their

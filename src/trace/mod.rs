@@ -86,10 +86,17 @@ pub enum Event {
     Preference {
         /// True for an addition.
         add: bool,
-        /// As Soar prints it: `(S1 ^operator O1 +)`.
+        /// The preference itself: `(S1 ^operator O1 +)`, `(S1 ^operator O1 > O2)`.
         text: String,
-        /// The production that made it.
+        /// Whether it is o-supported.
+        o_supported: bool,
+        /// The goal level it was made at (1 is the top state).
+        level: u32,
+        /// What made it: a production, or a justification (`justify5`).
         production: String,
+        /// Not entered: an o-supported acceptable preference at the top state for a value
+        /// one already gives (Soar: "ALREADY SUPPORTED ON TOP LEVEL.  IGNORING.").
+        ignored: bool,
     },
     /// Text from `(write)`.
     Output {
@@ -251,14 +258,33 @@ pub fn text_line(e: &Event, watch: u8) -> Option<String> {
             if *add { "=>WM" } else { "<=WM" },
             &text[1..text.len() - 1]
         )),
+        // Soar's `print_preference` between the sign and the maker: `  :O ` before the
+        // closing parenthesis when o-supported, the level after it below the top state.
         Event::Preference {
             add,
             text,
+            o_supported,
+            level,
             production,
-        } if watch >= 5 => Some(format!(
-            "{} {text} ({production})\n",
-            if *add { "-->" } else { "<--" }
-        )),
+            ignored,
+        } if watch >= 5 => {
+            let inner = text.strip_suffix(')').unwrap_or(text);
+            let o = if *o_supported { "  :O " } else { "" };
+            let at = if *level > 1 {
+                format!(" [level {level}]")
+            } else {
+                String::new()
+            };
+            let note = if *ignored {
+                " ALREADY SUPPORTED ON TOP LEVEL.  IGNORING."
+            } else {
+                ""
+            };
+            Some(format!(
+                "{} {inner}{o}){at} ({production}){note}\n",
+                if *add { "+" } else { "-" }
+            ))
+        }
         _ => None,
     }
 }
