@@ -28,6 +28,14 @@ fn wmes_of(a: &Agent, s: Symbol) -> Vec<String> {
     v
 }
 
+/// The trace of `src` run for `decisions` decisions at watch level `watch`.
+fn traced(src: &str, watch: u8, decisions: u64) -> String {
+    let mut a = agent(src);
+    a.tracer.watch = watch;
+    a.run(Some(decisions));
+    a.tracer.take_captured()
+}
+
 fn substate_after(src: &str, decisions: u64) -> (Agent, Vec<String>, String) {
     let mut a = agent(src);
     let r = a.run(Some(decisions));
@@ -573,10 +581,7 @@ fn a_tie_keeps_its_items_and_makes_its_counts_anew_each_decision() {
     // Soar 9.6 on REDERIVED: the tie's WMEs are (32, 33: ^item), (34: ^item-count),
     // (35, 36: ^non-numeric), (37: ^non-numeric-count); each later decision makes the two
     // counts anew (38 and 39 at the second, 54 and 55 at the third) and keeps the others.
-    let mut a = agent(REDERIVED);
-    a.tracer.watch = 4;
-    a.run(Some(3));
-    let trace = a.tracer.take_captured();
+    let trace = traced(REDERIVED, 4, 3);
     let mut tie: Vec<&str> = trace
         .lines()
         .filter(|l| l.contains(" S2 ^item") || l.contains(" S2 ^non-numeric"))
@@ -630,10 +635,7 @@ fn watch_5_prints_preferences_and_justifications_as_soar_does() {
     // carries its level, a justification's copy of a result and its retraction name the
     // justification (`justifyN`, N odd), an o-supported one says `:O`, and a second
     // o-supported copy of a top-state value is ignored.
-    let mut a = agent(REDERIVED);
-    a.tracer.watch = 5;
-    a.run(Some(3));
-    let trace = a.tracer.take_captured();
+    let trace = traced(REDERIVED, 5, 3);
     let second = &trace[trace.find("     2:").expect("decision 2")..];
     let lines: Vec<&str> = second
         .lines()
@@ -651,15 +653,14 @@ fn watch_5_prints_preferences_and_justifications_as_soar_does() {
         ],
         "{trace}"
     );
-    let mut a = agent(
+    let trace = traced(
         "sp {init*propose (state <s> ^superstate nil -^ready) --> (<s> ^operator <o> + =) (<o> ^name init)}
          sp {init*apply (state <s> ^operator.name init) --> (<s> ^ready yes ^x 1 ^x 2)}
          sp {go*propose (state <s> ^ready yes -^done) --> (<s> ^operator <o> +) (<o> ^name go)}
          sp {go*apply (state <s> ^operator.name go ^x <x>) --> (<s> ^done yes)}",
+        5,
+        3,
     );
-    a.tracer.watch = 5;
-    a.run(Some(3));
-    let trace = a.tracer.take_captured();
     let done: Vec<&str> = trace.lines().filter(|l| l.contains("^done")).collect();
     assert_eq!(
         done,

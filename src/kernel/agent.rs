@@ -1616,7 +1616,7 @@ impl Agent {
     pub(super) fn add_pref_to_tm(&mut self, pid: PrefId) -> bool {
         // The fields needed, not a copy of the whole preference.
         let p = self.pref(pid);
-        let (ty, id, attr, value, referent, level, o_supported, production) = (
+        let (ty, id, attr, value, referent, level, o_supported) = (
             p.ty,
             p.id,
             p.attr,
@@ -1624,7 +1624,6 @@ impl Agent {
             p.referent,
             p.level,
             p.o_supported,
-            p.production as usize,
         );
         let s = self.slot_for(id, attr);
         if o_supported && level == 1 && ty == PrefType::Acceptable && !self.slots[s].context {
@@ -1633,17 +1632,7 @@ impl Agent {
                 q.value == value && q.o_supported && q.level == 1
             });
             if dup {
-                if self.tracer.wants(5) {
-                    let e = Event::Preference {
-                        add: true,
-                        text: self.pref_text(pid),
-                        o_supported,
-                        level,
-                        production: self.pref_source(pid, production),
-                        ignored: true,
-                    };
-                    self.tracer.emit(&e);
-                }
+                self.trace_pref(pid, true, true);
                 return false;
             }
         }
@@ -1667,17 +1656,7 @@ impl Agent {
         if let Some(r) = referent {
             self.link_added(Some(id), r);
         }
-        if self.tracer.wants(5) {
-            let e = Event::Preference {
-                add: true,
-                text: self.pref_text(pid),
-                o_supported,
-                level,
-                production: self.pref_source(pid, production),
-                ignored: false,
-            };
-            self.tracer.emit(&e);
-        }
+        self.trace_pref(pid, true, false);
         true
     }
 
@@ -1708,13 +1687,28 @@ impl Agent {
             .map_or_else(Vec::new, |l| l.take(|p| live_at(prefs, p, level)))
     }
 
-    /// What made preference `pid`, as Soar's traces name it: the justification for a
-    /// justification's copy of a result (`justify5`), else production `production`.
-    fn pref_source(&self, pid: PrefId, production: usize) -> String {
-        match self.pref(pid).origin.map(InstId::key) {
-            Some(k) if k & 1 == 1 => super::results::justification_name(k),
-            _ => self.prod_name(production),
+    /// Trace preference `pid` entering (`add`) or leaving preference memory, or being
+    /// ignored as a second o-supported copy of a top-state value (watch 5).
+    fn trace_pref(&mut self, pid: PrefId, add: bool, ignored: bool) {
+        if !self.tracer.wants(5) {
+            return;
         }
+        let p = self.pref(pid);
+        // What made it, as Soar's traces name it: the justification for a justification's
+        // copy of a result (`justify5`), else its production.
+        let production = match p.origin.map(InstId::key) {
+            Some(k) if k & 1 == 1 => super::results::justification_name(k),
+            _ => self.prod_name(p.production as usize),
+        };
+        let e = Event::Preference {
+            add,
+            text: self.pref_text(pid),
+            o_supported: p.o_supported,
+            level: p.level,
+            production,
+            ignored,
+        };
+        self.tracer.emit(&e);
     }
 
     pub(super) fn prod_name(&self, i: usize) -> String {
@@ -1731,15 +1725,8 @@ impl Agent {
             .as_mut()
             .expect("live preference");
         p.in_tm = false;
-        let (s, ty, id, attr, value, referent, production) = (
-            p.slot as usize,
-            p.ty,
-            p.id,
-            p.attr,
-            p.value,
-            p.referent,
-            p.production as usize,
-        );
+        let (s, ty, id, attr, value, referent) =
+            (p.slot as usize, p.ty, p.id, p.attr, p.value, p.referent);
         debug_assert!(self.slots[s].id == id && self.slots[s].attr == attr);
         self.slots[s].lists.remove(ty, pid);
         if !self.slots[s].context && matches!(ty, PrefType::Acceptable | PrefType::Reject) {
@@ -1750,17 +1737,7 @@ impl Agent {
         if let Some(r) = referent {
             self.link_removed(Some(id), r);
         }
-        if self.tracer.wants(5) {
-            let e = Event::Preference {
-                add: false,
-                text: self.pref_text(pid),
-                o_supported: self.pref(pid).o_supported,
-                level: self.pref(pid).level,
-                production: self.pref_source(pid, production),
-                ignored: false,
-            };
-            self.tracer.emit(&e);
-        }
+        self.trace_pref(pid, false, false);
     }
 
     /// A preference as Soar prints it: `(S1 ^operator O1 +)`, `(S1 ^operator O1 > O2)`.
