@@ -432,7 +432,7 @@ pub struct Agent {
     /// replaces it, as Soar 9.6 does.
     pub(super) justifications_by_signature: FxMap<u64, Vec<u64>>,
     /// Each live justification's signature (its key in `justifications_by_signature`).
-    pub(super) justification_signature: FxMap<u64, u64>,
+    pub(super) signature_of_justification: FxMap<u64, u64>,
     /// What substate instantiations matched, for backtracing (see `results.rs`).
     pub(super) records: FxMap<u64, super::results::Record>,
     /// The slots of each identifier, with their attributes: most identifiers have a few,
@@ -526,7 +526,7 @@ impl Agent {
             goal_depth_exceeded: false,
             justified_by: FxMap::default(),
             justifications_by_signature: FxMap::default(),
-            justification_signature: FxMap::default(),
+            signature_of_justification: FxMap::default(),
             neg_watch: FxMap::default(),
             records: FxMap::default(),
             new_justifications: Vec::new(),
@@ -1688,11 +1688,18 @@ impl Agent {
     }
 
     /// Trace preference `pid` entering (`add`) or leaving preference memory, or being
-    /// ignored as a second o-supported copy of a top-state value (watch 5).
+    /// ignored as a second o-supported copy of a top-state value (watch 5). Inline: it is
+    /// called for every preference, and the check is all a run below watch 5 pays.
+    #[inline]
     fn trace_pref(&mut self, pid: PrefId, add: bool, ignored: bool) {
-        if !self.tracer.wants(5) {
-            return;
+        if self.tracer.wants(5) {
+            self.emit_pref(pid, add, ignored);
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn emit_pref(&mut self, pid: PrefId, add: bool, ignored: bool) {
         let p = self.pref(pid);
         // What made it, as Soar's traces name it: the justification for a justification's
         // copy of a result (`justify5`), else its production.

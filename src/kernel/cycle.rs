@@ -115,7 +115,6 @@ impl Agent {
         let arch = self.known.arch;
         let old_items = std::mem::take(&mut self.goals[g].items);
         let old_counts = std::mem::take(&mut self.goals[g].counts);
-        let attr_of = |a: &Agent, w: crate::wm::WmeId| a.wm.wme(w).attr;
         // The items and their count.
         let mut keep = Vec::new();
         for (v, w) in old_items {
@@ -126,7 +125,7 @@ impl Agent {
             }
         }
         for &w in &old_counts {
-            if attr_of(self, w) == arch.item_count {
+            if self.wm.wme(w).attr == arch.item_count {
                 self.wm_remove(w);
             }
         }

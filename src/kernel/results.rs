@@ -552,7 +552,7 @@ impl Agent {
         }
         live.push(jkey);
         self.justifications_by_signature.insert(signature, live);
-        self.justification_signature.insert(jkey, signature);
+        self.signature_of_justification.insert(jkey, signature);
         // The justification's record: its grounds, keeping their traces alive.
         for t in grounds.iter().filter_map(|c| c.trace) {
             if let Some(r) = self.records.get_mut(&t) {
@@ -695,7 +695,7 @@ impl Agent {
 
     /// Justification `key` is gone: it can no longer be replaced.
     pub(super) fn forget_justification(&mut self, key: u64) {
-        let Some(sig) = self.justification_signature.remove(&key) else {
+        let Some(sig) = self.signature_of_justification.remove(&key) else {
             return;
         };
         if let Some(bucket) = self.justifications_by_signature.get_mut(&sig) {
