@@ -578,30 +578,30 @@ sp {tie*best*b
 
 #[test]
 fn a_tie_keeps_its_items_and_makes_its_counts_anew_each_decision() {
-    // Soar 9.6 on REDERIVED: the tie's WMEs are (32, 33: ^item), (34: ^item-count),
-    // (35, 36: ^non-numeric), (37: ^non-numeric-count); each later decision makes the two
-    // counts anew (38 and 39 at the second, 54 and 55 at the third) and keeps the others.
+    // Soar 9.6's watch-4 lines on REDERIVED, in its order: the tie's WMEs are (32, 33:
+    // ^item), (34: ^item-count), (35, 36: ^non-numeric), (37: ^non-numeric-count), handed
+    // to the matcher (and printed) newest first; each later decision makes the two counts
+    // anew (38 and 39 at the second, 54 and 55 at the third) and keeps the others.
     let trace = traced(REDERIVED, 4, 3);
-    let mut tie: Vec<&str> = trace
+    let tie: Vec<&str> = trace
         .lines()
         .filter(|l| l.contains(" S2 ^item") || l.contains(" S2 ^non-numeric"))
         .collect();
-    tie.sort_by_key(|l| !l.starts_with("=>"));
     assert_eq!(
         tie,
         [
-            "=>WM: (32: S2 ^item O2)",
-            "=>WM: (33: S2 ^item O1)",
-            "=>WM: (34: S2 ^item-count 2)",
-            "=>WM: (35: S2 ^non-numeric O2)",
-            "=>WM: (36: S2 ^non-numeric O1)",
             "=>WM: (37: S2 ^non-numeric-count 2)",
-            "=>WM: (38: S2 ^item-count 2)",
+            "=>WM: (36: S2 ^non-numeric O1)",
+            "=>WM: (35: S2 ^non-numeric O2)",
+            "=>WM: (34: S2 ^item-count 2)",
+            "=>WM: (33: S2 ^item O1)",
+            "=>WM: (32: S2 ^item O2)",
             "=>WM: (39: S2 ^non-numeric-count 2)",
-            "=>WM: (54: S2 ^item-count 2)",
-            "=>WM: (55: S2 ^non-numeric-count 2)",
+            "=>WM: (38: S2 ^item-count 2)",
             "<=WM: (37: S2 ^non-numeric-count 2)",
             "<=WM: (34: S2 ^item-count 2)",
+            "=>WM: (55: S2 ^non-numeric-count 2)",
+            "=>WM: (54: S2 ^item-count 2)",
             "<=WM: (39: S2 ^non-numeric-count 2)",
             "<=WM: (38: S2 ^item-count 2)",
         ],
@@ -671,4 +671,38 @@ fn watch_5_prints_preferences_and_justifications_as_soar_does() {
         ],
         "{trace}"
     );
+}
+
+/// The watch-4 lines of a run (working-memory changes and decisions), as Soar prints them.
+fn wm_lines(trace: &str) -> Vec<&str> {
+    trace
+        .lines()
+        .filter(|l| {
+            l.starts_with("=>WM: ")
+                || l.starts_with("<=WM: ")
+                || l.trim_start()
+                    .split_once(':')
+                    .is_some_and(|(n, _)| !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()))
+        })
+        .collect()
+}
+
+#[test]
+fn watch_4_prints_working_memory_changes_as_soar_does() {
+    // Soar 9.6's watch-4 lines on two agents (tests/data/soar-watch4, recorded from the
+    // PyPI build): timetags, and the order in which each phase's changes reach the
+    // matcher and the trace. A proposal's `^name` is numbered before its acceptable
+    // preference's WME and the two are printed newest first; a decision is printed after
+    // the WME it makes; a removed state gives up its impasse WMEs, then (with the
+    // ownership pass) its proposals and its `^smem`/`^epmem`/`^reward-link` structure;
+    // two states removed at once go deepest first.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/soar-watch4");
+    for (name, decisions) in [("substate-removed", 4), ("two-states-removed", 5)] {
+        let src = std::fs::read_to_string(dir.join(format!("{name}.soar"))).expect("agent");
+        let want = std::fs::read_to_string(dir.join(format!("{name}.soar9.txt"))).expect("lines");
+        let trace = traced(&src, 4, decisions);
+        let got = wm_lines(&trace);
+        let want: Vec<&str> = want.lines().collect();
+        assert_eq!(got, want, "{name}:\n{trace}");
+    }
 }

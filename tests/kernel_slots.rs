@@ -123,9 +123,9 @@ proptest! {
 
 /// One application rejects and replaces two o-supported values (`^a`, `^flag`). Soar takes
 /// out what o-rejects reject in the order the actions wrote them, so the slots are decided
-/// flag first: `^flag on` gets the older timetag, `^a 1` goes into the RETE first (Soar adds
-/// a phase's WMEs newest first), and the reject that `^flag on` completes fires before the
-/// proposal `^a 1` completes. The timetags and the order are Soar 9.6's on this agent.
+/// flag first: `^flag on` gets the older timetag, `^a 1` goes into the RETE (and the trace)
+/// first (Soar adds a phase's WMEs newest first), and the reject that `^flag on` completes
+/// fires before the proposal `^a 1` completes. The lines are Soar 9.6's on this agent.
 #[test]
 fn o_rejects_are_taken_out_in_the_order_of_the_actions() {
     let mut a = Agent::new(1);
@@ -148,8 +148,8 @@ fn o_rejects_are_taken_out_in_the_order_of_the_actions() {
         lines,
         [
             "Firing zeta*apply",
-            "=>WM: (23: S1 ^flag on)",
             "=>WM: (24: S1 ^a 1)",
+            "=>WM: (23: S1 ^flag on)",
             "<=WM: (18: S1 ^a 0)",
             "<=WM: (19: S1 ^flag off)",
             "Firing reject*zeta",

@@ -378,11 +378,18 @@ pub struct Agent {
     pub(super) slots: Vec<Slot>,
     /// `(id, attr)` → slot, for the identifiers with more than `FEW_SLOTS` slots only.
     pub(super) slot_index: FxMap<(Symbol, Symbol), usize>,
+    /// Non-context slots whose preferences changed, to decide (oldest first).
     pub(super) changed_slots: Vec<usize>,
+    /// Context slots whose preferences changed, for their acceptable-preference WMEs
+    /// (Soar's `context_slots_with_changed_accept_prefs`, taken newest first).
+    pub(super) changed_context_slots: Vec<usize>,
     /// Slots emptied and unlinked from `slot_index`, for reuse: a slot exists only while it
     /// holds preferences or WMEs (as in Soar), so memory stays flat over long runs.
     pub(super) free_slots: Vec<usize>,
     pub(super) goals: Vec<Goal>,
+    /// Per removed state, the WMEs its removal left for the ownership pass, in the order
+    /// Soar's garbage collection of the state takes them out (see `Agent::remove_goals_from`).
+    pub(super) goal_garbage: Vec<(Symbol, Vec<WmeId>)>,
     pub(super) id_level: Vec<u32>,
     pub(super) add_buffer: Vec<WmeId>,
     pub(super) remove_buffer: Vec<WmeId>,
@@ -499,7 +506,9 @@ impl Agent {
             slots: Vec::new(),
             slot_index: FxMap::default(),
             changed_slots: Vec::new(),
+            changed_context_slots: Vec::new(),
             goals: Vec::new(),
+            goal_garbage: Vec::new(),
             id_level: Vec::new(),
             add_buffer: Vec::new(),
             remove_buffer: Vec::new(),
@@ -762,6 +771,12 @@ impl Agent {
         }
         self.wme_pos[i] = pos;
         self.link_added(Some(id), value);
+        w
+    }
+
+    /// Trace the addition of WME `w` at watch 4. Soar prints additions when it hands them
+    /// to the RETE (`do_buffered_wm_changes`), newest first, not when it makes them.
+    fn trace_wme_added(&mut self, w: WmeId) {
         if self.tracer.wants(4) {
             let e = Event::Wme {
                 add: true,
@@ -770,7 +785,6 @@ impl Agent {
             };
             self.tracer.emit(&e);
         }
-        w
     }
 
     fn set_buffered(&mut self, w: WmeId, state: u8) {
@@ -818,6 +832,8 @@ impl Agent {
         {
             self.add_buffer.remove(pos);
             self.set_buffered(w, 0);
+            // Made and taken back before the matcher saw it: both changes are traced.
+            self.trace_wme_added(w);
             if self.tracer.wants(4) {
                 let e = Event::Wme {
                     add: false,
@@ -836,6 +852,9 @@ impl Agent {
 
     /// Apply buffered WME changes to the matcher (Soar's `do_buffered_wm_changes`).
     pub(super) fn flush_wm(&mut self) {
+        if !self.goal_garbage.is_empty() {
+            self.collect_goal_garbage(None);
+        }
         while !self.add_buffer.is_empty() || !self.remove_buffer.is_empty() {
             // Soar's order: this round's additions, then its removals. Told what will go,
             // the matcher need not build the matches the removals would take back.
@@ -846,6 +865,7 @@ impl Agent {
             std::mem::swap(&mut adds, &mut self.add_buffer);
             for &w in adds.iter().rev() {
                 self.set_buffered(w, 0);
+                self.trace_wme_added(w);
                 self.check_negations(w);
                 let ctx = Ctx::new(&self.wm, &self.syms);
                 self.matcher.add_wme(w, &ctx);
@@ -1567,11 +1587,20 @@ impl Agent {
 
     /// Unlink slot `s` if it holds nothing (and is not the operator slot of a live goal),
     /// so that `slot_for` can reuse it.
+    #[inline]
     pub(super) fn release_slot_if_empty(&mut self, s: usize) {
         let slot = &self.slots[s];
         if !slot.holds_nothing() || slot.queued {
             return;
         }
+        self.release_empty_slot(s);
+    }
+
+    /// [`Agent::release_slot_if_empty`] for a slot that holds nothing (out of line, so
+    /// that the check inlines where slots are decided).
+    #[inline(never)]
+    fn release_empty_slot(&mut self, s: usize) {
+        let slot = &self.slots[s];
         if slot.context && self.goals.iter().any(|g| g.slot == s) {
             return;
         }
@@ -1604,7 +1633,11 @@ impl Agent {
         slot.changed = true;
         if !slot.queued {
             slot.queued = true;
-            self.changed_slots.push(s);
+            if slot.context {
+                self.changed_context_slots.push(s);
+            } else {
+                self.changed_slots.push(s);
+            }
         }
         let (context, id) = (slot.context, slot.id);
         if context {
@@ -1825,10 +1858,6 @@ impl Agent {
         let changed = std::mem::take(&mut self.changed_slots);
         for &s in changed.iter().rev() {
             self.slots[s].queued = false;
-            if self.slots[s].context {
-                self.sync_acceptable_wmes(s);
-                continue;
-            }
             let slot = &mut self.slots[s];
             slot.changed = false;
             // Changes noted while deciding (a substate removed) are for the next decision.
@@ -2006,6 +2035,20 @@ impl Agent {
             self.slots[s].wmes.push((v, w));
         }
         true
+    }
+
+    /// Soar's `do_buffered_acceptable_preference_wme_changes`, run first of each ownership
+    /// pass: the acceptable-preference WMEs of every context slot whose preferences
+    /// changed, the newest-changed slot first, slots changed meanwhile (the operator slot
+    /// of a state this removes) included. It comes after the non-context slots are
+    /// decided, so a proposal's `(O2 ^name x)` is older than its `(S1 ^operator O2 +)`,
+    /// and before the collection, so a removed state's proposals go before the state.
+    pub(super) fn sync_context_slots(&mut self) {
+        while let Some(s) = self.changed_context_slots.pop() {
+            self.slots[s].queued = false;
+            self.sync_acceptable_wmes(s);
+            self.release_slot_if_empty(s);
+        }
     }
 
     pub(super) fn sync_acceptable_wmes(&mut self, s: usize) {

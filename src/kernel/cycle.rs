@@ -9,7 +9,7 @@ use super::prefs::{ImpasseKind, PrefId, run_semantics};
 use super::production::PrefType;
 use super::rhs::Halt;
 use crate::trace::{Candidate, Event};
-use crate::wm::Symbol;
+use crate::wm::{Symbol, WmeId};
 use std::time::Instant;
 
 impl Agent {
@@ -115,19 +115,28 @@ impl Agent {
         let arch = self.known.arch;
         let old_items = std::mem::take(&mut self.goals[g].items);
         let old_counts = std::mem::take(&mut self.goals[g].counts);
-        // The items and their count.
+        // The items and their count. What goes is taken out newest first, as Soar walks
+        // the state's impasse WMEs (the count, made last, goes first).
+        let newest_first = |a: &Agent, ws: &mut Vec<WmeId>| {
+            ws.sort_by_key(|w| std::cmp::Reverse(a.wm.wme(*w).timetag()));
+        };
         let mut keep = Vec::new();
+        let mut gone = Vec::new();
         for (v, w) in old_items {
             if values.contains(&v) {
                 keep.push((v, w))
             } else {
-                self.wm_remove(w)
+                gone.push(w);
             }
         }
-        for &w in &old_counts {
-            if self.wm.wme(w).attr == arch.item_count {
-                self.wm_remove(w);
-            }
+        gone.extend(
+            old_counts
+                .iter()
+                .filter(|w| self.wm.wme(**w).attr == arch.item_count),
+        );
+        newest_first(self, &mut gone);
+        for &w in &gone {
+            self.wm_remove(w);
         }
         for v in &values {
             if !keep.iter().any(|(x, _)| x == v) {
@@ -142,6 +151,7 @@ impl Agent {
         }
         // The non-numeric items and their count.
         let mut kept_nn = Vec::new();
+        gone.clear();
         for &w in &old_counts {
             let (a, v) = {
                 let x = self.wm.wme(w);
@@ -151,11 +161,15 @@ impl Agent {
                 if non_numeric.contains(&v) {
                     kept_nn.push((v, w));
                 } else {
-                    self.wm_remove(w);
+                    gone.push(w);
                 }
             } else if a == arch.non_numeric_count {
-                self.wm_remove(w);
+                gone.push(w);
             }
+        }
+        newest_first(self, &mut gone);
+        for &w in &gone {
+            self.wm_remove(w);
         }
         for v in &non_numeric {
             if !kept_nn.iter().any(|(x, _)| x == v) {
@@ -180,7 +194,6 @@ impl Agent {
     pub(super) fn remove_goals_from(&mut self, g: usize) {
         while self.goals.len() > g {
             let goal = self.goals.pop().expect("goal");
-            self.link_removed(None, goal.id);
             let slot = goal.slot;
             self.remove_operator(slot);
             let level = goal.level;
@@ -192,12 +205,63 @@ impl Agent {
                     self.free_pref(p);
                 }
             }
-            for (_, w) in goal.items {
+            // Soar's order (`remove_existing_context_and_descendents`), which decides the
+            // order of the removals in the trace and in the matcher: the items and their
+            // count, then the non-numerics and theirs (`update_impasse_items` walks the
+            // state's impasse WMEs newest first), then the impasse WMEs newest first. The
+            // module links (`^reward-link`, `^epmem`, `^smem`, newest first) and what hangs
+            // from them go in the next ownership pass, as Soar's garbage collection of the
+            // state takes them: the links, then each linked object's WMEs, newest first.
+            let arch = self.known.arch;
+            let tt = |a: &Agent, w: &WmeId| a.wm.wme(*w).timetag();
+            let mut items: Vec<WmeId> = goal.items.iter().map(|(_, w)| *w).collect();
+            let (mut item_count, mut non_numeric): (Vec<WmeId>, Vec<WmeId>) = goal
+                .counts
+                .iter()
+                .partition(|w| self.wm.wme(**w).attr == arch.item_count);
+            items.append(&mut item_count);
+            items.sort_by_key(|w| std::cmp::Reverse(tt(self, w)));
+            non_numeric.sort_by_key(|w| std::cmp::Reverse(tt(self, w)));
+            for w in items.into_iter().chain(non_numeric) {
                 self.wm_remove(w);
             }
-            for w in goal.counts.into_iter().chain(goal.wmes) {
+            let is_link = |a: &Agent, w: &WmeId| {
+                let x = a.wm.wme(*w);
+                x.id == goal.id && [arch.reward_link, arch.epmem, arch.smem].contains(&x.attr)
+            };
+            let (mut own, rest): (Vec<WmeId>, Vec<WmeId>) = goal
+                .wmes
+                .iter()
+                .partition(|w| self.wm.wme(**w).id == goal.id);
+            let mut links: Vec<WmeId> = own.iter().copied().filter(|w| is_link(self, w)).collect();
+            own.retain(|w| !is_link(self, w));
+            own.sort_by_key(|w| std::cmp::Reverse(tt(self, w)));
+            for w in own {
                 self.wm_remove(w);
             }
+            // The linked objects in the order their links were made.
+            let objects: Vec<Symbol> = links.iter().map(|w| self.wm.wme(*w).value).collect();
+            links.sort_by_key(|w| std::cmp::Reverse(tt(self, w)));
+            let mut garbage = links;
+            for o in &objects {
+                let mut of: Vec<WmeId> = rest
+                    .iter()
+                    .copied()
+                    .filter(|w| self.wm.wme(*w).id == *o)
+                    .collect();
+                of.sort_by_key(|w| std::cmp::Reverse(tt(self, w)));
+                garbage.extend(of);
+            }
+            // Anything else the state made (the top state's `^io` structure), last.
+            garbage.extend(
+                rest.iter()
+                    .rev()
+                    .filter(|w| !objects.contains(&self.wm.wme(**w).id)),
+            );
+            self.goal_garbage.push((goal.id, garbage));
+            // The state's own link goes last, as in Soar, which decides when its collection
+            // comes among the objects its removal disconnected.
+            self.link_removed(None, goal.id);
             // Retractions pending at the removed level become nil-goal retractions.
             for r in self.retractions.iter_mut() {
                 if r.1 == level {
@@ -681,12 +745,14 @@ impl Agent {
             }
             Phase::Decide => {
                 self.stats.decisions += 1;
+                self.tracer.hold_decisions();
                 self.decide_context_slots();
                 self.ownership();
                 self.flush_wm();
                 self.decide_non_context_slots();
                 self.ownership();
                 self.flush_wm();
+                self.tracer.release_decisions();
                 self.phase = Phase::Apply;
             }
             Phase::Apply => {

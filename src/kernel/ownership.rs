@@ -231,7 +231,46 @@ impl Agent {
     }
 
     /// Collect an identifier: remove its WMEs (but the environment's) and its preferences.
+    /// Take out the WMEs removed states left behind (their module links and what hangs
+    /// from them), in the order `remove_goals_from` gave: those of state `only`, or of
+    /// every removed state.
+    pub(super) fn collect_goal_garbage(&mut self, only: Option<Symbol>) {
+        let mut k = 0;
+        while k < self.goal_garbage.len() {
+            if only.is_some_and(|g| g != self.goal_garbage[k].0) {
+                k += 1;
+                continue;
+            }
+            let (_, wmes) = self.goal_garbage.remove(k);
+            for w in wmes {
+                // No flush has come between the state's removal and this pass, so each is
+                // still the WME it was (a second removal of a buffered one does nothing).
+                if self.wm.get(w).is_some() {
+                    self.wm_remove(w);
+                }
+            }
+        }
+    }
+
     fn collect_id(&mut self, id: Symbol) {
+        if !self.goal_garbage.is_empty() {
+            self.collect_goal_garbage(Some(id));
+        }
+        // Soar's `garbage_collect_id` order: slot by slot, the newest slot first, each
+        // slot's WMEs in its list's order (the newest first); then the rest.
+        let slots: Vec<usize> = self
+            .slots_of
+            .get(&id)
+            .map(|l| l.iter().rev().map(|(_, s)| *s).collect())
+            .unwrap_or_default();
+        for &s in &slots {
+            for k in 0..self.slots[s].wmes.len() {
+                let w = self.slots[s].wmes[k].1;
+                if !self.inputs.contains(&w) && self.wm.get(w).is_some() {
+                    self.wm_remove(w);
+                }
+            }
+        }
         let wmes: Vec<WmeId> = self.wmes_of.get(&id).cloned().unwrap_or_default();
         for w in wmes {
             if self.inputs.contains(&w) || self.wm.get(w).is_none() {
@@ -239,11 +278,6 @@ impl Agent {
             }
             self.wm_remove(w);
         }
-        let slots: Vec<usize> = self
-            .slots_of
-            .get(&id)
-            .map(|l| l.iter().map(|(_, s)| *s).collect())
-            .unwrap_or_default();
         for &s in &slots {
             self.slots[s].wmes.clear();
             self.slots[s].acceptable_wmes.clear();
@@ -328,13 +362,27 @@ impl Agent {
     }
 
     /// Soar's `do_buffered_link_changes`: settle the levels of identifiers whose links
-    /// went, and collect the ones that are disconnected.
+    /// went, and collect the ones that are disconnected (a removed state among them, with
+    /// what its removal left); then what removed states still connected left.
+    #[inline]
     pub(super) fn ownership(&mut self) {
-        if self.unknown_level.is_empty() {
-            return;
+        if !self.changed_context_slots.is_empty() {
+            self.sync_context_slots();
         }
-        // (1) No link left: certainly disconnected (the rest keep their order).
+        if !self.unknown_level.is_empty() {
+            self.settle_links();
+        }
+        if !self.goal_garbage.is_empty() {
+            self.collect_goal_garbage(None);
+        }
+    }
+
+    fn settle_links(&mut self) {
+        // (1) No link left: certainly disconnected (the rest keep their order). They are
+        // collected in the order their links went, as Soar's `do_demotion` takes them;
+        // what their collection disconnects is collected next, the last first.
         let mut kept = 0;
+        let first = self.disconnected.len();
         for k in 0..self.unknown_level.len() {
             let s = self.unknown_level[k];
             if self.own_of(s).links == 0 {
@@ -346,6 +394,7 @@ impl Agent {
             }
         }
         self.unknown_level.truncate(kept);
+        self.disconnected[first..].reverse();
         // (2) Collect them, and what they alone held.
         self.collecting = true;
         while let Some(s) = self.disconnected.pop() {

@@ -119,6 +119,8 @@ pub struct Tracer {
     captured: Option<String>,
     /// Whether the text trace ends with a newline (Soar starts trace lines on a fresh line).
     fresh_line: bool,
+    /// Decision events held back until the decision phase ends (see [`Tracer::hold_decisions`]).
+    held: Option<Vec<Event>>,
 }
 
 impl Default for Tracer {
@@ -129,6 +131,7 @@ impl Default for Tracer {
             json: None,
             captured: None,
             fresh_line: true,
+            held: None,
         }
     }
 }
@@ -176,8 +179,31 @@ impl Tracer {
         self.json.is_some()
     }
 
+    /// Hold back operator selections and new substates until [`Tracer::release_decisions`].
+    /// Soar prints a decision once the decision phase has made its working-memory changes
+    /// (`print_lowest_slot_in_context_stack` after `do_decide_phase`), so at watch 4 the
+    /// selected operator's WME comes before the `O: O1 (go)` line.
+    pub fn hold_decisions(&mut self) {
+        self.held.get_or_insert_with(Vec::new);
+    }
+
+    /// Record the decision events held back since [`Tracer::hold_decisions`], in order.
+    pub fn release_decisions(&mut self) {
+        if let Some(held) = self.held.take() {
+            for e in &held {
+                self.emit(e);
+            }
+        }
+    }
+
     /// Record an event.
     pub fn emit(&mut self, e: &Event) {
+        if let Some(held) = self.held.as_mut()
+            && matches!(e, Event::Operator { .. } | Event::Substate { .. })
+        {
+            held.push(e.clone());
+            return;
+        }
         if let Some(j) = self.json.as_mut()
             && let Ok(line) = serde_json::to_string(e)
         {
