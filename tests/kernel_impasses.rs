@@ -689,19 +689,46 @@ fn wm_lines(trace: &str) -> Vec<&str> {
 
 #[test]
 fn watch_4_prints_working_memory_changes_as_soar_does() {
-    // Soar 9.6's watch-4 lines on two agents (tests/data/soar-watch4, recorded from the
+    // Soar 9.6's watch-4 lines on two agents (tests/data/soar-traces, recorded from the
     // PyPI build): timetags, and the order in which each phase's changes reach the
     // matcher and the trace. A proposal's `^name` is numbered before its acceptable
     // preference's WME and the two are printed newest first; a decision is printed after
     // the WME it makes; a removed state gives up its impasse WMEs, then (with the
     // ownership pass) its proposals and its `^smem`/`^epmem`/`^reward-link` structure;
     // two states removed at once go deepest first.
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/soar-watch4");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/soar-traces");
     for (name, decisions) in [("substate-removed", 4), ("two-states-removed", 5)] {
         let src = std::fs::read_to_string(dir.join(format!("{name}.soar"))).expect("agent");
-        let want = std::fs::read_to_string(dir.join(format!("{name}.soar9.txt"))).expect("lines");
+        let want =
+            std::fs::read_to_string(dir.join(format!("{name}.watch4.soar9.txt"))).expect("lines");
         let trace = traced(&src, 4, decisions);
         let got = wm_lines(&trace);
+        let want: Vec<&str> = want.lines().collect();
+        assert_eq!(got, want, "{name}:\n{trace}");
+    }
+}
+
+#[test]
+fn watch_5_prints_every_line_as_soar_does() {
+    // Every non-blank line of Soar 9.6's watch-5 trace on three agents (tests/data/
+    // soar-traces): the phases and their ends, the apply phase's "Firing Productions (PE)
+    // For State At Depth 2" and "Change Working Memory (PE)", the waterfall's "Inner
+    // Elaboration Phase, active level 1 goal S1", firings and retractions with their
+    // preferences (a retraction's in the order they were asserted, a removed state's
+    // oldest first), the consistency messages ("REMOVING: Operator from context slot
+    // (proposal no longer matches): ...", "Removing state S2 because of an operator
+    // removal."), WMEs and decisions. Blank lines are Soar's layout and not compared.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/soar-traces");
+    for (name, decisions) in [
+        ("substate-removed", 4),
+        ("two-states-removed", 5),
+        ("o-rejects", 3),
+    ] {
+        let src = std::fs::read_to_string(dir.join(format!("{name}.soar"))).expect("agent");
+        let want =
+            std::fs::read_to_string(dir.join(format!("{name}.watch5.soar9.txt"))).expect("lines");
+        let trace = traced(&src, 5, decisions);
+        let got: Vec<&str> = trace.lines().filter(|l| !l.trim().is_empty()).collect();
         let want: Vec<&str> = want.lines().collect();
         assert_eq!(got, want, "{name}:\n{trace}");
     }

@@ -143,7 +143,12 @@ fn o_rejects_are_taken_out_in_the_order_of_the_actions() {
     a.run(Some(3));
     let trace = a.tracer.take_captured();
     let after = &trace[trace.find("Firing zeta*apply").expect("zeta applies")..];
-    let lines: Vec<&str> = after.lines().take(7).collect();
+    // The phase and subphase lines (`--- ... ---`) aside.
+    let lines: Vec<&str> = after
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("---"))
+        .take(7)
+        .collect();
     assert_eq!(
         lines,
         [

@@ -776,15 +776,21 @@ impl Agent {
 
     /// Trace the addition of WME `w` at watch 4. Soar prints additions when it hands them
     /// to the RETE (`do_buffered_wm_changes`), newest first, not when it makes them.
+    #[inline]
     fn trace_wme_added(&mut self, w: WmeId) {
         if self.tracer.wants(4) {
-            let e = Event::Wme {
-                add: true,
-                timetag: self.wm.wme(w).timetag(),
-                text: self.wme_text(w),
-            };
-            self.tracer.emit(&e);
+            self.emit_wme_added(w);
         }
+    }
+
+    #[cold]
+    fn emit_wme_added(&mut self, w: WmeId) {
+        let e = Event::Wme {
+            add: true,
+            timetag: self.wm.wme(w).timetag(),
+            text: self.wme_text(w),
+        };
+        self.tracer.emit(&e);
     }
 
     fn set_buffered(&mut self, w: WmeId, state: u8) {
@@ -1523,7 +1529,9 @@ impl Agent {
                 self.tracer.emit(&e);
             }
         }
-        for pid in inst.prefs {
+        // In the order the preferences were asserted (Soar walks the instantiation's list
+        // for both), which is the order the trace prints them.
+        for &pid in inst.prefs.iter().rev() {
             let Some(p) = self.prefs[pid.0 as usize].as_ref() else {
                 continue;
             };
@@ -2138,14 +2146,44 @@ impl Agent {
     fn acceptable_wme_gone(&mut self, s: usize, v: Symbol, w: WmeId) {
         if self.slots[s].wmes.first().is_some_and(|(x, _)| *x == v) {
             let id = self.slots[s].id;
+            if self.tracer.wants(2) {
+                self.trace_operator_removal(w);
+            }
             self.remove_operator(s);
             if let Some(g) = self.goals.iter().position(|g| g.id == id)
                 && g + 1 < self.goals.len()
             {
+                self.trace_state_removal(g + 1, "because of an operator removal");
                 self.remove_goals_from(g + 1);
             }
         }
         self.wm_remove(w);
+    }
+
+    /// Trace one of Soar's consistency messages (watch 2).
+    #[cold]
+    pub(super) fn consistency(&mut self, message: String) {
+        self.tracer.emit(&Event::Consistency { message });
+    }
+
+    /// Soar's message for an operator whose acceptable-preference WME `w` went.
+    #[cold]
+    fn trace_operator_removal(&mut self, w: WmeId) {
+        let tt = self.wm.wme(w).timetag();
+        let text = self.wme_text(w);
+        self.consistency(format!(
+            "        REMOVING: Operator from context slot (proposal no longer matches): ({tt}: {})",
+            &text[1..text.len() - 1]
+        ));
+    }
+
+    /// Trace the removal of the state at stack index `g`, `why` (Soar's "Removing state
+    /// S2 because of an operator removal.", watch 2).
+    pub(super) fn trace_state_removal(&mut self, g: usize, why: &str) {
+        if self.tracer.wants(2) {
+            let state = self.syms.display(self.goals[g].id).to_string();
+            self.consistency(format!("Removing state {state} {why}."));
+        }
     }
 
     pub(super) fn remove_operator(&mut self, s: usize) {

@@ -339,6 +339,7 @@ impl Agent {
         }
         if kind == ImpasseKind::None {
             if g + 1 < self.goals.len() {
+                self.trace_state_removal(g + 1, "because of a decision");
                 self.remove_goals_from(g + 1);
             }
             let winner = cands[0];
@@ -383,6 +384,7 @@ impl Agent {
                 self.update_items(g + 1, &cands);
                 return false;
             }
+            self.trace_state_removal(g + 1, "because it's the wrong type of impasse");
             self.remove_goals_from(g + 1);
         }
         if self.goals.len() as u32 >= self.settings.max_goal_depth {
@@ -514,6 +516,20 @@ impl Agent {
                 && self.slots[s].changed
                 && !self.consistent(g)
             {
+                if self.tracer.wants(2) {
+                    let goal = self.syms.display(self.goals[g].id).to_string();
+                    self.consistency(format!(
+                        "Removing substates of {goal} because the operator last selected in {goal} is not\nconsistent with the current preferences."
+                    ));
+                    if self.slots[s].wmes.is_empty() {
+                        self.consistency(format!(
+                            "       REMOVING CONTEXT SLOT: Slot Identifier [{goal}] and attribute [operator]"
+                        ));
+                    }
+                    self.consistency(format!(
+                        "          Decision for goal [{goal}] is inconsistent.  Replacing it with...."
+                    ));
+                }
                 self.remove_operator(s);
                 if g + 1 < self.goals.len() {
                     self.remove_goals_from(g + 1);
@@ -550,6 +566,9 @@ impl Agent {
         loop {
             let change_level = next_change_level;
             let level = self.goals[g].level;
+            if self.tracer.wants(3) {
+                self.trace_inner_elaboration(g);
+            }
             let mut fired = std::mem::take(&mut self.fired_scratch);
             fired.clear();
             let mut any = false;
@@ -571,6 +590,8 @@ impl Agent {
                     let p: Pending = self.pending.take(i);
                     fired.push(self.fire(p));
                     fired.append(&mut self.new_justifications);
+                } else if self.tracer.wants(3) {
+                    self.trace_waterfall_block(i, change_level);
                 }
             }
             if any && level > next_change_level {
@@ -612,12 +633,35 @@ impl Agent {
     /// The new waterfall: below the highest active goal, an instantiation fires only if
     /// it changes nothing at or above the change level.
     fn may_fire_below(&self, p: &Pending, change_level: u32) -> bool {
+        self.blocking_id(p, change_level).is_none()
+    }
+
+    /// Soar's "*** Waterfall: aborting firing because (S1 * *) level 1 is on or higher
+    /// (lower int) than change level 1" (watch 3) for waiting match `i`.
+    #[cold]
+    fn trace_waterfall_block(&mut self, i: usize, change_level: u32) {
+        let Some(p) = self.pending.get(i) else { return };
+        let Some(Some(id)) = self.blocking_id(p, change_level) else {
+            return;
+        };
+        let message = format!(
+            "*** Waterfall: aborting firing because ({} * *) level {} is on or higher (lower int) than change level {change_level}",
+            self.syms.display(id),
+            self.level_of(id)
+        );
+        self.tracer.emit(&Event::Waterfall { message });
+    }
+
+    /// What keeps waiting match `p` from firing below the highest active goal: the first
+    /// identifier an action changes at or above the change level (`Some(None)` when the
+    /// production is gone), or `None` when it may fire.
+    fn blocking_id(&self, p: &Pending, change_level: u32) -> Option<Option<Symbol>> {
         let Some(prod) = self
             .by_rule
             .get(p.rule)
             .and_then(|i| self.prods[i].as_deref())
         else {
-            return false;
+            return Some(None);
         };
         let b = prod.bind(&p.token, &self.wm);
         for a in &prod.actions {
@@ -628,14 +672,16 @@ impl Agent {
                 && let Some(Some(s)) = b.get(*v as usize)
                 && self.level_of(*s) <= change_level
             {
-                return false;
+                return Some(Some(*s));
             }
         }
-        true
+        None
     }
 
     fn elaborate(&mut self, apply: bool) {
         self.e_cycles_this_phase = 0;
+        // The apply phase's subphase lines (watch 2).
+        let subphases = apply && self.tracer.wants(2);
         let mut previous: Option<usize> = None;
         let mut firing_pe = false;
         loop {
@@ -649,10 +695,10 @@ impl Agent {
                 return;
             }
             if self.e_cycles_this_phase >= self.settings.max_elaborations {
+                // Soar 9.6's words.
                 let m = format!(
-                    "max-elaborations ({}) reached in the {} phase",
-                    self.settings.max_elaborations,
-                    if apply { "apply" } else { "propose" }
+                    "reached max-elaborations; proceeding to {} phase.",
+                    if apply { "output" } else { "decide" }
                 );
                 self.warn(m);
                 return;
@@ -660,7 +706,18 @@ impl Agent {
             let Some(active) = self.highest_active(0, apply) else {
                 // Only retractions whose goal is gone: an elaboration cycle of their own
                 // (Soar's nil-goal retractions, "active level 0").
+                if subphases {
+                    self.trace_apply_cycle(true, false, 0);
+                }
+                if self.tracer.wants(3) {
+                    let goal = "#".to_owned();
+                    self.tracer
+                        .emit(&Event::InnerElaboration { level: 0, goal });
+                }
                 self.retract_where(|level| level == 0);
+                if subphases {
+                    self.trace_apply_cycle(false, false, 0);
+                }
                 self.working_memory_phase();
                 self.stats.elaboration_cycles += 1;
                 self.e_cycles_this_phase += 1;
@@ -691,7 +748,13 @@ impl Agent {
                 continue;
             };
             firing_pe = apply && !self.i_activity(self.goals[active].level);
+            if subphases {
+                self.trace_apply_cycle(true, firing_pe, self.goals[active].level);
+            }
             self.preference_phase(active, firing_pe, apply);
+            if subphases {
+                self.trace_apply_cycle(false, firing_pe, self.goals[active].level);
+            }
             self.working_memory_phase();
             self.stats.elaboration_cycles += 1;
             if firing_pe {
@@ -705,14 +768,26 @@ impl Agent {
         }
     }
 
-    fn emit_phase(&mut self, p: Phase) {
-        if self.tracer.wants(2) {
-            let e = Event::Phase {
-                phase: p.name(),
-                decision: self.stats.decisions,
-            };
-            self.tracer.emit(&e);
-        }
+    #[cold]
+    fn trace_inner_elaboration(&mut self, g: usize) {
+        let level = self.goals[g].level;
+        let goal = self.syms.display(self.goals[g].id).to_string();
+        self.tracer.emit(&Event::InnerElaboration { level, goal });
+    }
+
+    #[cold]
+    fn trace_apply_cycle(&mut self, firing: bool, pe: bool, level: u32) {
+        self.tracer.emit(&Event::ApplyCycle { firing, pe, level });
+    }
+
+    #[cold]
+    fn trace_phase(&mut self, p: Phase, end: bool) {
+        let e = Event::Phase {
+            phase: p.name(),
+            decision: self.stats.decisions,
+            end,
+        };
+        self.tracer.emit(&e);
     }
 
     /// Run one phase with no environment.
@@ -731,7 +806,10 @@ impl Agent {
     /// more than a short phase).
     fn phase_step(&mut self, env: &mut dyn crate::env::Environment) {
         let p = self.phase;
-        self.emit_phase(p);
+        let phases = self.tracer.wants(2);
+        if phases {
+            self.trace_phase(p, false);
+        }
         match p {
             Phase::Input => {
                 env.input(self);
@@ -766,6 +844,9 @@ impl Agent {
                 self.cycles += 1;
                 self.phase = Phase::Input;
             }
+        }
+        if phases {
+            self.trace_phase(p, true);
         }
     }
 

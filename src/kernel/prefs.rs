@@ -6,6 +6,7 @@
 //! follows from it.
 
 use super::production::PrefType;
+use crate::rete::store::FxSet;
 use crate::wm::{Symbol, WmeId};
 use smallvec::SmallVec;
 use thin_vec::ThinVec;
@@ -449,8 +450,9 @@ impl LevelPrefs {
         }
     }
 
-    /// The entries that still count, in id order and without repeats (the order a scan
-    /// of all preferences would give); the list is left empty.
+    /// The entries that still count, in the order they entered temporary memory and
+    /// without repeats (the order in which Soar's removal of a state takes out its
+    /// preferences: its list's tail first, the oldest); the list is left empty.
     pub(super) fn take(&mut self, live: impl Fn(PrefId) -> bool) -> Vec<PrefId> {
         self.compact(live);
         self.compact_at = 0;
@@ -459,10 +461,18 @@ impl LevelPrefs {
 
     fn compact(&mut self, live: impl Fn(PrefId) -> bool) {
         // The dead entries go first: they are most of the list (a substate's preferences
-        // come and go while it lives), and what is left to sort is the live few.
+        // come and go while it lives). Of an id entered twice (a preference freed and
+        // its id reused at this level) the last entry is the live one's.
         self.list.retain(|p| live(*p));
-        self.list.sort_unstable_by_key(|p| p.0);
-        self.list.dedup();
+        let mut seen = FxSet::default();
+        let mut kept: Vec<PrefId> = Vec::with_capacity(self.list.len());
+        for &p in self.list.iter().rev() {
+            if seen.insert(p) {
+                kept.push(p);
+            }
+        }
+        kept.reverse();
+        self.list = kept;
     }
 }
 
@@ -789,7 +799,7 @@ mod tests {
     }
 
     #[test]
-    fn level_prefs_give_the_live_ones_in_id_order_once_each() {
+    fn level_prefs_give_the_live_ones_in_the_order_of_their_last_entry_once_each() {
         let mut l = LevelPrefs::default();
         // Multiples of 3 are live; the others left temporary memory.
         let live = |p: PrefId| p.0.is_multiple_of(3);
@@ -804,7 +814,11 @@ mod tests {
             "compaction keeps it near the live ones"
         );
         let got: Vec<u32> = l.take(live).iter().map(|p| p.0).collect();
-        let want: Vec<u32> = (0..300).filter(|i: &u32| i.is_multiple_of(3)).collect();
+        let want: Vec<u32> = (0..300u32)
+            .rev()
+            .map(|i| i * 7 % 300)
+            .filter(|i| i.is_multiple_of(3))
+            .collect();
         assert_eq!(got, want);
         assert!(l.take(live).is_empty(), "take leaves the list empty");
     }

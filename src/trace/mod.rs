@@ -27,12 +27,46 @@ pub struct Candidate {
 #[derive(Clone, Debug, Serialize)]
 #[serde(tag = "event", rename_all = "kebab-case")]
 pub enum Event {
-    /// A phase began.
+    /// A phase began, or ended.
     Phase {
         /// `input`, `propose`, `decide`, `apply`, `output`.
         phase: &'static str,
         /// Decision cycle number (from 1).
         decision: u64,
+        /// True at the phase's end.
+        end: bool,
+    },
+    /// An elaboration cycle of the apply phase fires its productions (`firing`) or makes
+    /// its working-memory changes: Soar's "Firing Productions (PE) For State At Depth 2"
+    /// and "Change Working Memory (PE)".
+    ApplyCycle {
+        /// The productions' firing (false: the working-memory changes).
+        firing: bool,
+        /// o-supported firings only (Soar's PE cycle; else IE).
+        pe: bool,
+        /// The highest active goal level.
+        level: u32,
+    },
+    /// The waterfall fires at a goal within one elaboration cycle (Soar's "Inner
+    /// Elaboration Phase, active level 1 goal S1").
+    InnerElaboration {
+        /// The goal's level.
+        level: u32,
+        /// The goal (`S1`).
+        goal: String,
+    },
+    /// An operator or states removed because what chose them changed (Soar's consistency
+    /// messages: "REMOVING: Operator from context slot (proposal no longer matches): ...",
+    /// "Removing state S2 because of an operator removal.").
+    Consistency {
+        /// Soar's message.
+        message: String,
+    },
+    /// A match below the highest active goal not fired because it would change something
+    /// at or above the change level (Soar's "*** Waterfall: aborting firing because ...").
+    Waterfall {
+        /// Soar's message.
+        message: String,
     },
     /// An operator was selected.
     Operator {
@@ -121,7 +155,15 @@ pub struct Tracer {
     fresh_line: bool,
     /// Decision events held back until the decision phase ends (see [`Tracer::hold_decisions`]).
     held: Option<Vec<Event>>,
+    /// Which sinks are on ([`TEXT_SINK`], [`JSON_SINK`]): a silent run's `wants` is one
+    /// test, and the kernel asks it at every phase, elaboration cycle and WME.
+    sinks: u8,
 }
+
+/// A text sink (written or captured) is on.
+const TEXT_SINK: u8 = 1;
+/// The JSON sink is on.
+const JSON_SINK: u8 = 2;
 
 impl Default for Tracer {
     fn default() -> Self {
@@ -132,6 +174,7 @@ impl Default for Tracer {
             captured: None,
             fresh_line: true,
             held: None,
+            sinks: 0,
         }
     }
 }
@@ -148,16 +191,19 @@ impl Tracer {
     /// Send the text trace to `w`.
     pub fn text_to(&mut self, w: Box<dyn Write>) {
         self.text = Some(w);
+        self.sinks |= TEXT_SINK;
     }
 
     /// Send the JSON Lines trace to `w`.
     pub fn json_to(&mut self, w: Box<dyn Write>) {
         self.json = Some(w);
+        self.sinks |= JSON_SINK;
     }
 
     /// Keep the text trace in memory (for tests and the library API); see [`Tracer::take_captured`].
     pub fn capture(&mut self) {
         self.captured = Some(String::new());
+        self.sinks |= TEXT_SINK;
     }
 
     /// The captured text so far, emptying the buffer.
@@ -169,9 +215,9 @@ impl Tracer {
     }
 
     /// Whether an event needing watch level `level` would go anywhere.
+    #[inline]
     pub fn wants(&self, level: u8) -> bool {
-        self.json.is_some()
-            || ((self.text.is_some() || self.captured.is_some()) && self.watch >= level)
+        self.sinks != 0 && (self.sinks & JSON_SINK != 0 || self.watch >= level)
     }
 
     /// Whether the JSON trace is on (only it shows a decision's candidates).
@@ -213,7 +259,9 @@ impl Tracer {
             return;
         }
         if let Some(mut t) = text_line(e, self.watch) {
-            if !self.fresh_line && !matches!(e, Event::Output { .. }) {
+            // Soar starts most trace lines on a line of their own; the apply phase's
+            // subphase lines (tab first) and `write` output follow what came before.
+            if !self.fresh_line && !matches!(e, Event::Output { .. } | Event::ApplyCycle { .. }) {
                 t.insert(0, '\n');
             }
             if let Some(last) = t.chars().last() {
@@ -270,7 +318,31 @@ pub fn text_line(e: &Event, watch: u8) -> Option<String> {
             "{decision:>6}:{}==>S: {id} ({impasse})\n",
             indent(*level)
         )),
-        Event::Phase { phase, .. } if watch >= 2 => Some(format!("--- {phase} phase ---\n")),
+        Event::Phase { phase, end, .. } if watch >= 2 => {
+            // Soar 9.6's `print_phase` texts (the input phase's have a trailing space).
+            let (name, pad) = match *phase {
+                "input" => ("Input", " "),
+                "propose" => ("Propose", ""),
+                "decide" => ("Decision", ""),
+                "apply" => ("Application", ""),
+                _ => ("Output", ""),
+            };
+            let end = if *end { "END " } else { "" };
+            Some(format!("--- {end}{name} Phase ---{pad}\n"))
+        }
+        Event::ApplyCycle { firing, pe, level } if watch >= 2 => {
+            let kind = if *pe { "PE" } else { "IE" };
+            Some(if *firing {
+                format!("\t--- Firing Productions ({kind}) For State At Depth {level} ---\n")
+            } else {
+                format!("\t--- Change Working Memory ({kind}) ---\n")
+            })
+        }
+        Event::InnerElaboration { level, goal } if watch >= 3 => Some(format!(
+            "--- Inner Elaboration Phase, active level {level} goal {goal} ---\n"
+        )),
+        Event::Consistency { message } if watch >= 2 => Some(format!("{message}\n")),
+        Event::Waterfall { message } if watch >= 3 => Some(format!("{message}\n")),
         Event::Firing {
             production,
             retract,
