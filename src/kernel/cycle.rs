@@ -710,6 +710,7 @@ impl Agent {
                     self.trace_apply_cycle(true, false, 0);
                 }
                 if self.tracer.wants(3) {
+                    // Soar prints the missing goal as `#`.
                     let goal = "#".to_owned();
                     self.tracer
                         .emit(&Event::InnerElaboration { level: 0, goal });

@@ -230,7 +230,6 @@ impl Agent {
         }
     }
 
-    /// Collect an identifier: remove its WMEs (but the environment's) and its preferences.
     /// Take out the WMEs removed states left behind (their module links and what hangs
     /// from them), in the order `remove_goals_from` gave: those of state `only`, or of
     /// every removed state.
@@ -252,12 +251,14 @@ impl Agent {
         }
     }
 
+    /// Collect an identifier: remove its WMEs (but the environment's) and its preferences.
     fn collect_id(&mut self, id: Symbol) {
         if !self.goal_garbage.is_empty() {
             self.collect_goal_garbage(Some(id));
         }
         // Soar's `garbage_collect_id` order: slot by slot, the newest slot first, each
-        // slot's WMEs in its list's order (the newest first); then the rest.
+        // slot's WMEs in its list's order (the newest first); then the rest (the
+        // environment's are in no slot).
         let slots: Vec<usize> = self
             .slots_of
             .get(&id)
@@ -266,7 +267,7 @@ impl Agent {
         for &s in &slots {
             for k in 0..self.slots[s].wmes.len() {
                 let w = self.slots[s].wmes[k].1;
-                if !self.inputs.contains(&w) && self.wm.get(w).is_some() {
+                if self.wm.get(w).is_some() {
                     self.wm_remove(w);
                 }
             }

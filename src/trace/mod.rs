@@ -230,7 +230,9 @@ impl Tracer {
     /// (`print_lowest_slot_in_context_stack` after `do_decide_phase`), so at watch 4 the
     /// selected operator's WME comes before the `O: O1 (go)` line.
     pub fn hold_decisions(&mut self) {
-        self.held.get_or_insert_with(Vec::new);
+        if self.sinks != 0 {
+            self.held.get_or_insert_with(Vec::new);
+        }
     }
 
     /// Record the decision events held back since [`Tracer::hold_decisions`], in order.
